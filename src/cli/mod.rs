@@ -1,0 +1,22 @@
+//! The subcommands. Each lives in its own file and returns the process exit code:
+//! 0 success, 1 verification failure, 2 syntax, schema or I/O error.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// gazegrammar: verified action grammars for a gaze-driven assistive robot.
+#[derive(Parser, Debug)]
+#[command(name = "gazegrammar", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> ExitCode {
+    match cli.command {}
+}

@@ -1,0 +1,136 @@
+//! Diagnostics as plain values: detected first, rendered later (see `render`).
+
+use super::span::Span;
+
+/// How bad a diagnostic is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Severity {
+    /// The grammar is wrong; it must not run.
+    Error,
+    /// Probably a mistake; `--deny-warnings` turns it into a failure.
+    Warning,
+}
+
+impl Severity {
+    /// `"error"` or `"warning"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        }
+    }
+}
+
+/// A secondary location with a short note ("first declared here").
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Label {
+    /// Where.
+    pub span: Span,
+    /// What about it.
+    pub message: String,
+}
+
+/// One step of a counterexample: from a state, on an observation, by a transition, to a state.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TraceStep {
+    /// The state the step starts in.
+    pub from: String,
+    /// The observation that drove the step, e.g. `intent at cup (class cup)`.
+    pub observation: String,
+    /// The actions the step ran, e.g. `reach(gaze), grasp`; empty for none.
+    pub actions: String,
+    /// The state the step ends in.
+    pub to: String,
+    /// The transition that fired, if the step was a transition.
+    pub span: Option<Span>,
+}
+
+/// A problem found in a grammar or a catalogue file.
+///
+/// `code` is stable (`E0xx` errors, `W0xx` warnings) so tests, scripts and docs can rely on it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Diagnostic {
+    /// Stable code, e.g. `E001`.
+    pub code: &'static str,
+    /// Error or warning.
+    pub severity: Severity,
+    /// One sentence, lower-case start, no trailing period.
+    pub message: String,
+    /// The primary location.
+    pub span: Span,
+    /// Text shown under the primary location.
+    pub primary_label: Option<String>,
+    /// Secondary locations.
+    pub labels: Vec<Label>,
+    /// What to do about it ("did you mean `vessel`?").
+    pub help: Option<String>,
+    /// The shortest counterexample from the initial state, for property violations.
+    pub trace: Vec<TraceStep>,
+}
+
+impl Diagnostic {
+    /// An error with a code, a location and a message.
+    pub fn error(code: &'static str, span: Span, message: impl Into<String>) -> Self {
+        Diagnostic::new(code, Severity::Error, span, message)
+    }
+
+    /// A warning with a code, a location and a message.
+    pub fn warning(code: &'static str, span: Span, message: impl Into<String>) -> Self {
+        Diagnostic::new(code, Severity::Warning, span, message)
+    }
+
+    fn new(code: &'static str, severity: Severity, span: Span, message: impl Into<String>) -> Self {
+        Diagnostic {
+            code,
+            severity,
+            message: message.into(),
+            span,
+            primary_label: None,
+            labels: Vec::new(),
+            help: None,
+            trace: Vec::new(),
+        }
+    }
+
+    /// Sets the text under the primary location.
+    pub fn with_primary_label(mut self, text: impl Into<String>) -> Self {
+        self.primary_label = Some(text.into());
+        self
+    }
+
+    /// Adds a secondary location.
+    pub fn with_label(mut self, span: Span, message: impl Into<String>) -> Self {
+        self.labels.push(Label {
+            span,
+            message: message.into(),
+        });
+        self
+    }
+
+    /// Sets the help line.
+    pub fn with_help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// Sets the counterexample trace.
+    pub fn with_trace(mut self, trace: Vec<TraceStep>) -> Self {
+        self.trace = trace;
+        self
+    }
+
+    /// True for errors.
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+}
+
+/// `did you mean `x`?` for the closest of `candidates` to `name`, if one is close enough.
+pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
+    candidates
+        .into_iter()
+        .map(|c| (strsim::jaro_winkler(name, c), c))
+        .filter(|(score, _)| *score > 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, c)| format!("did you mean `{c}`?"))
+}

@@ -1,0 +1,231 @@
+//! The compiled, immutable state machine. Names are resolved, patterns are bit masks, every
+//! element keeps its source span. Built only by `compile`; read by the verifier, the
+//! exporters and the engine.
+
+use petgraph::graph::{DiGraph, NodeIndex};
+
+use crate::catalog::{AffordancePattern, AffordanceSet};
+use crate::grammar::ast::Grip;
+use crate::grammar::span::{SourceFile, Span};
+
+/// Index of a state in [`Machine::states`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct StateId(pub usize);
+
+/// Index of a transition in [`Machine::transitions`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct TransitionId(pub usize);
+
+/// Index of an object class in [`Machine::classes`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ClassId(pub usize);
+
+/// What a state's hand holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Held {
+    /// Nothing.
+    Nothing,
+    /// An object whose affordances match the pattern.
+    Object(AffordancePattern),
+}
+
+/// A user state.
+#[derive(Clone, Debug)]
+pub struct State {
+    /// Its name.
+    pub name: String,
+    /// Grip open or closed.
+    pub grip: Grip,
+    /// What is held.
+    pub held: Held,
+    /// The declaration.
+    pub span: Span,
+}
+
+/// A named affordance pattern (`kind cup = G P`).
+#[derive(Clone, Debug)]
+pub struct Kind {
+    /// Its name.
+    pub name: String,
+    /// Its pattern.
+    pub pattern: AffordancePattern,
+    /// The declaration.
+    pub span: Span,
+}
+
+/// An object class the verifier and the engine know: its name and bits.
+#[derive(Clone, Debug)]
+pub struct ClassInfo {
+    /// Class name from `objects.yaml`.
+    pub name: String,
+    /// Its affordances.
+    pub affordances: AffordanceSet,
+}
+
+/// What triggers a transition, resolved.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Trigger {
+    /// An intent at an object matching `at`; `kind` is the kind's name when written by name.
+    Intent {
+        /// Required affordances of the gazed object.
+        at: AffordancePattern,
+        /// The kind name as written, if any.
+        kind: Option<String>,
+    },
+    /// The glove reads closed-and-empty while holding.
+    GraspLost,
+    /// A plan step failed.
+    ActionFailed,
+    /// Fires on entering the source state.
+    Entry,
+}
+
+/// A resolved guard over the gazed object's class.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Guard {
+    /// The gazed object is of this class.
+    Class(ClassId),
+    /// Negation.
+    Not(Box<Guard>),
+    /// Conjunction.
+    All(Vec<Guard>),
+    /// Disjunction.
+    Any(Vec<Guard>),
+}
+
+impl Guard {
+    /// Evaluates the guard for a gazed class (`None`: an object of no catalogued class).
+    pub fn holds(&self, class: Option<ClassId>) -> bool {
+        match self {
+            Guard::Class(c) => class == Some(*c),
+            Guard::Not(g) => !g.holds(class),
+            Guard::All(gs) => gs.iter().all(|g| g.holds(class)),
+            Guard::Any(gs) => gs.iter().any(|g| g.holds(class)),
+        }
+    }
+}
+
+/// An argument of a planned action.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlannedArg {
+    /// The gazed object's 3D target (`gaze`).
+    Gaze,
+    /// A parameter override in the parameter's unit.
+    Param {
+        /// Parameter name.
+        name: String,
+        /// Value.
+        value: f64,
+    },
+}
+
+/// One action of a transition's plan, resolved against `actions/`.
+#[derive(Clone, Debug)]
+pub struct PlannedAction {
+    /// The action's name (a key of `Catalog::actions`).
+    pub name: String,
+    /// Arguments in order.
+    pub args: Vec<PlannedArg>,
+    /// True when the action runs an `arm.*` primitive.
+    pub moves_arm: bool,
+    /// The call in the grammar.
+    pub span: Span,
+}
+
+/// A transition, expanded per source state list.
+#[derive(Clone, Debug)]
+pub struct Transition {
+    /// What triggers it.
+    pub trigger: Trigger,
+    /// Extra condition on the gazed class.
+    pub guard: Option<Guard>,
+    /// Source states.
+    pub from: Vec<StateId>,
+    /// Target state.
+    pub to: StateId,
+    /// The plan, in order.
+    pub actions: Vec<PlannedAction>,
+    /// The declaration.
+    pub span: Span,
+}
+
+impl Transition {
+    /// True when some action moves the arm.
+    pub fn moves_arm(&self) -> bool {
+        self.actions.iter().any(|a| a.moves_arm)
+    }
+}
+
+/// A resolved property.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum PropertyKind {
+    /// `never ACTION [at PATTERN] [unless holds PATTERN]`
+    Never {
+        /// The action.
+        action: String,
+        /// Gazed-object condition.
+        at: Option<AffordancePattern>,
+        /// Allowed when holding an object matching this.
+        unless_holds: Option<AffordancePattern>,
+    },
+    /// `always reaches STATE`
+    AlwaysReaches {
+        /// The state.
+        state: StateId,
+    },
+}
+
+/// A declared property.
+#[derive(Clone, Debug)]
+pub struct Property {
+    /// What must hold.
+    pub kind: PropertyKind,
+    /// The declaration.
+    pub span: Span,
+}
+
+/// One thing that can happen to the machine in a state: the verifier enumerates these,
+/// the engine builds them from live observations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Stimulus {
+    /// An intent at an object with these affordances and (if catalogued) this class.
+    Intent {
+        /// The gazed object's affordances.
+        affordances: AffordanceSet,
+        /// Its class, `None` for an uncatalogued object (`--all-affordances`).
+        class: Option<ClassId>,
+    },
+    /// The glove lost the object.
+    GraspLost,
+    /// A plan step failed.
+    ActionFailed,
+}
+
+/// A compiled, verified-or-not grammar. Immutable once built.
+#[derive(Clone, Debug)]
+pub struct Machine {
+    /// The grammar's name.
+    pub name: String,
+    /// The grammar file.
+    pub source: SourceFile,
+    /// Affordance bit names, index = bit.
+    pub bits: Vec<String>,
+    /// How the paper writes "holds nothing" in state codes.
+    pub empty_hand: AffordanceSet,
+    /// States in declaration order.
+    pub states: Vec<State>,
+    /// The initial state.
+    pub initial: StateId,
+    /// Kinds in declaration order.
+    pub kinds: Vec<Kind>,
+    /// Object classes from the catalogue.
+    pub classes: Vec<ClassInfo>,
+    /// Transitions in declaration order.
+    pub transitions: Vec<Transition>,
+    /// Properties in declaration order.
+    pub properties: Vec<Property>,
+    /// States as nodes, transitions as edges (one edge per source state).
+    pub graph: DiGraph<StateId, TransitionId>,
+    /// Node of each state in `graph`, index = `StateId`.
+    pub nodes: Vec<NodeIndex>,
+}

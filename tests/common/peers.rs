@@ -1,0 +1,45 @@
+//! Finding the independent peer programs the tests compare against.
+//!
+//! A missing peer is a test failure, never a skip: `scripts/test-all` installs them all.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+/// The Python interpreter of the peers' virtualenv (`GAZEGRAMMAR_PYTHON`, else
+/// `target/peers-venv/bin/python`), checked to import `modules`.
+pub fn python(modules: &[&str]) -> PathBuf {
+    let python = std::env::var_os("GAZEGRAMMAR_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/peers-venv/bin/python")
+        });
+    let imports = if modules.is_empty() {
+        "pass".to_string()
+    } else {
+        format!("import {}", modules.join(", "))
+    };
+    let ok = Command::new(&python)
+        .args(["-c", &imports])
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(
+        ok,
+        "peer missing: {} cannot `{imports}`; run scripts/test-all to install the peers",
+        python.display()
+    );
+    python
+}
+
+/// The `spin` model checker from Debian, checked to run.
+pub fn spin() -> PathBuf {
+    let spin = PathBuf::from("spin");
+    let ok = Command::new(&spin)
+        .arg("-V")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        ok,
+        "peer missing: `spin -V` failed; run scripts/test-all (installs Debian's spin)"
+    );
+    spin
+}
