@@ -12,6 +12,10 @@ use crate::grammar::span::Span;
 /// The most affordance bits a catalogue may declare.
 pub const MAX_BITS: usize = 16;
 
+/// Index of an object class in `Objects::classes` (and in `Machine::classes`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ClassId(pub usize);
+
 /// A set of affordance bits (bit i = the i-th bit declared in `objects.yaml`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct AffordanceSet(pub u32);

@@ -47,6 +47,8 @@ pub enum Item {
     Kind(KindDecl),
     /// `on EVENT [when GUARD] from S, ... to T [do ACTION, ...]`
     Transition(TransitionDecl),
+    /// `ignore EVENT [when GUARD] from S, ...`: nothing happens, on purpose.
+    Ignore(IgnoreDecl),
     /// `property never ...` / `property always ...`
     Property(PropertyDecl),
 }
@@ -137,10 +139,11 @@ pub struct EventSpec {
 /// The events a transition can wait for.
 #[derive(Clone, Debug)]
 pub enum EventKind {
-    /// `intent at PATTERN`: the user dwelt on the intent region of an object matching it.
+    /// `intent at PATTERN, ...`: the user dwelt on the intent region of an object matching
+    /// one of the patterns (each a kind name or literals such as `G !P`).
     Intent {
-        /// The gazed object's required affordances (or a kind name).
-        at: Pattern,
+        /// The alternatives, one or more.
+        at: Vec<Pattern>,
     },
     /// `grasp_lost`: the glove reads closed-and-empty while the state holds an object.
     GraspLost,
@@ -185,6 +188,20 @@ pub struct TransitionDecl {
     pub to: Ident,
     /// Actions run in order when it fires.
     pub actions: Vec<ActionCall>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// `ignore EVENT [when GUARD] from S, ...`: declares that the event changes nothing in these
+/// states, so the checker does not warn that it is unhandled.
+#[derive(Clone, Debug)]
+pub struct IgnoreDecl {
+    /// The event.
+    pub event: EventSpec,
+    /// Optional extra condition.
+    pub guard: Option<Guard>,
+    /// The states where it is ignored.
+    pub from: Vec<Ident>,
     /// The whole declaration.
     pub span: Span,
 }

@@ -4,7 +4,7 @@
 
 use petgraph::graph::{DiGraph, NodeIndex};
 
-use crate::catalog::{AffordancePattern, AffordanceSet};
+use crate::catalog::{AffordancePattern, AffordanceSet, ClassId};
 use crate::grammar::ast::Grip;
 use crate::grammar::span::{SourceFile, Span};
 
@@ -15,10 +15,6 @@ pub struct StateId(pub usize);
 /// Index of a transition in [`Machine::transitions`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct TransitionId(pub usize);
-
-/// Index of an object class in [`Machine::classes`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct ClassId(pub usize);
 
 /// What a state's hand holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -62,15 +58,22 @@ pub struct ClassInfo {
     pub affordances: AffordanceSet,
 }
 
+/// One alternative of an intent trigger.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct IntentTarget {
+    /// Required affordances of the gazed object.
+    pub pattern: AffordancePattern,
+    /// The kind's name when written by name (`at cup`), else `None` (`at G !P`).
+    pub kind: Option<String>,
+}
+
 /// What triggers a transition, resolved.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Trigger {
-    /// An intent at an object matching `at`; `kind` is the kind's name when written by name.
+    /// An intent at an object matching one of the alternatives.
     Intent {
-        /// Required affordances of the gazed object.
-        at: AffordancePattern,
-        /// The kind name as written, if any.
-        kind: Option<String>,
+        /// The alternatives, one or more.
+        at: Vec<IntentTarget>,
     },
     /// The glove reads closed-and-empty while holding.
     GraspLost,
@@ -156,6 +159,19 @@ impl Transition {
     }
 }
 
+/// An `ignore` declaration: the trigger changes nothing in these states, on purpose.
+#[derive(Clone, Debug)]
+pub struct Ignore {
+    /// What is ignored.
+    pub trigger: Trigger,
+    /// Extra condition on the gazed class.
+    pub guard: Option<Guard>,
+    /// The states where it is ignored.
+    pub from: Vec<StateId>,
+    /// The declaration.
+    pub span: Span,
+}
+
 /// A resolved property.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PropertyKind {
@@ -218,10 +234,12 @@ pub struct Machine {
     pub initial: StateId,
     /// Kinds in declaration order.
     pub kinds: Vec<Kind>,
-    /// Object classes from the catalogue.
+    /// Object classes from the catalogue, index = [`ClassId`].
     pub classes: Vec<ClassInfo>,
     /// Transitions in declaration order.
     pub transitions: Vec<Transition>,
+    /// `ignore` declarations in order.
+    pub ignores: Vec<Ignore>,
     /// Properties in declaration order.
     pub properties: Vec<Property>,
     /// States as nodes, transitions as edges (one edge per source state).
