@@ -53,6 +53,20 @@ pub enum Item {
     Property(PropertyDecl),
 }
 
+impl Item {
+    /// The whole declaration.
+    pub fn span(&self) -> &Span {
+        match self {
+            Item::State(d) => &d.span,
+            Item::Initial(d) => &d.span,
+            Item::Kind(d) => &d.span,
+            Item::Transition(d) => &d.span,
+            Item::Ignore(d) => &d.span,
+            Item::Property(d) => &d.span,
+        }
+    }
+}
+
 /// The user's grip.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Grip {
@@ -158,7 +172,7 @@ pub enum EventKind {
 pub struct Guard {
     /// The condition.
     pub expr: GuardExpr,
-    /// Where it is written.
+    /// Where it is written, from `when` on.
     pub span: Span,
 }
 

@@ -4,7 +4,12 @@
 
 pub mod ast;
 pub mod diagnostic;
+mod parser;
+mod same;
 pub mod span;
+mod syntax_error;
 
 pub use diagnostic::{Diagnostic, Label, Severity, TraceStep};
+pub use parser::parse;
 pub use span::{SourceFile, Span};
+pub use syntax_error::{SYNTAX_ERROR, is_keyword};
