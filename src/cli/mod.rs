@@ -5,6 +5,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod fmt;
+
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
 #[derive(Parser, Debug)]
 #[command(name = "gazegrammar", version, about, long_about = None)]
@@ -14,9 +16,14 @@ pub struct Cli {
 }
 
 #[derive(Subcommand, Debug)]
-enum Command {}
+enum Command {
+    /// Print the canonical form of a grammar, or check files are in it.
+    Fmt(fmt::FmtArgs),
+}
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> ExitCode {
-    match cli.command {}
+    match cli.command {
+        Command::Fmt(args) => fmt::run(&args),
+    }
 }

@@ -1,6 +1,11 @@
 //! Diagnostics as plain values: detected first, rendered later (see `render`).
 
-use super::span::Span;
+use std::path::Path;
+
+use super::span::{SourceFile, Span};
+
+/// The code of "cannot read a file" (a grammar or any other input).
+pub const READ_ERROR: &str = "E002";
 
 /// How bad a diagnostic is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -117,6 +122,21 @@ impl Diagnostic {
     pub fn with_trace(mut self, trace: Vec<TraceStep>) -> Self {
         self.trace = trace;
         self
+    }
+
+    /// `E002`: the file at `path` cannot be read (missing, not UTF-8, no permission).
+    pub fn unreadable(path: &Path, error: &std::io::Error) -> Self {
+        let file = SourceFile::new(path, "");
+        let span = file.span(0, 0);
+        let reason = match error.kind() {
+            std::io::ErrorKind::InvalidData => "it is not valid UTF-8 text".to_owned(),
+            _ => error.to_string(),
+        };
+        Diagnostic::error(
+            READ_ERROR,
+            span,
+            format!("cannot read `{}`: {reason}", path.display()),
+        )
     }
 
     /// True for errors.

@@ -2,14 +2,20 @@
 //!
 //! Knows nothing of the catalogue or the machine.
 
+// A `Diagnostic` is the error value the API promises; errors are rare, so its size is no cost.
+#![allow(clippy::result_large_err)]
+
 pub mod ast;
 pub mod diagnostic;
+mod format;
 mod parser;
+pub mod render;
 mod same;
 pub mod span;
 mod syntax_error;
 
-pub use diagnostic::{Diagnostic, Label, Severity, TraceStep};
+pub use diagnostic::{Diagnostic, Label, READ_ERROR, Severity, TraceStep};
+pub use format::format;
 pub use parser::parse;
 pub use span::{SourceFile, Span};
 pub use syntax_error::{SYNTAX_ERROR, is_keyword};

@@ -1,8 +1,5 @@
 //! Grammar text to syntax tree: the pest grammar (`grammar.pest`) and the tree builder.
 
-// A `Diagnostic` is the error value the API promises; errors are rare, so its size is no cost.
-#![allow(clippy::result_large_err)]
-
 use pest::Parser as _;
 use pest::iterators::Pair;
 use pest_derive::Parser;

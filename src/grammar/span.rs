@@ -48,6 +48,12 @@ impl SourceFile {
         Ok(SourceFile::new(path, text))
     }
 
+    /// Reads a file from disk; failure is an `E002` diagnostic naming the file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, super::Diagnostic> {
+        let path = path.as_ref();
+        SourceFile::read(path).map_err(|e| super::Diagnostic::unreadable(path, &e))
+    }
+
     /// The path the file was read from, as given.
     pub fn path(&self) -> &Path {
         &self.inner.path

@@ -1,0 +1,442 @@
+//! The canonical form of a grammar (`gazegrammar fmt`).
+//!
+//! - One declaration per line, tokens separated by single spaces, `,` followed by a space,
+//!   `name = number` in arguments, `!G` without a space, no line wrapping.
+//! - Comments are kept: a comment on a line of its own stays on its own line before the
+//!   declaration that follows it (unindented); a comment after code stays at the end of that
+//!   code's line; a comment inside a declaration that spans lines moves to its own line before
+//!   that declaration. Trailing whitespace of comments is dropped.
+//! - Blank lines between declarations and comments are kept, at most one in a row; none at the
+//!   start or end of the file.
+//! - In a run of consecutive `state` lines, or of consecutive `kind` lines (not interrupted by
+//!   a blank line or a comment line), names are padded so the `=` line up, and in states the
+//!   `holds` line up too. Trailing comments of consecutive lines line up two spaces after the
+//!   longest of those lines.
+//! - Numbers are written in their shortest exact decimal form (`3`, `-0.5`), in scientific
+//!   form (`1e-7`) only when that is much shorter.
+//! - Conditions are written with `not`, `and`, `or` and the fewest parentheses that keep
+//!   their structure.
+//!
+//! Layout (blank lines, comment placement) is read from the spans into the grammar's file; a
+//! tree built by hand with empty spans formats as one block without comments.
+
+use super::ast::{
+    ActionCall, Arg, EventKind, EventSpec, Grammar, Grip, Guard, GuardExpr, Holds, Item, Pattern,
+    PropertyKind, StateDecl,
+};
+
+/// The canonical text of `grammar`, ending with one newline. Idempotent:
+/// formatting the parse of the output gives the output again.
+pub fn format(grammar: &Grammar) -> String {
+    let lines = layout(grammar);
+    let mut codes: Vec<Option<String>> = vec![None; lines.len()];
+    for run in runs(&lines, |l| aligned(grammar, l)) {
+        let widths = Widths::of(grammar, &lines[run.clone()]);
+        for i in run {
+            codes[i] = code(grammar, &lines[i], &widths);
+        }
+    }
+    let mut columns = vec![0; lines.len()];
+    let commented = |l: &Line| matches!(l.content, Content::Item(_) if l.trailing.is_some());
+    for run in runs(&lines, |l| commented(l).then_some(())) {
+        let widest = run
+            .clone()
+            .filter_map(|i| codes[i].as_ref())
+            .map(|c| c.chars().count());
+        let column = widest.max().unwrap_or(0) + 2;
+        for i in run {
+            columns[i] = column;
+        }
+    }
+    let mut out = String::new();
+    for (i, line) in lines.iter().enumerate() {
+        if line.blank_before && i > 0 {
+            out.push('\n');
+        }
+        let comment = line.trailing.as_deref();
+        match (&codes[i], comment) {
+            (Some(code), Some(comment)) => {
+                let column = columns[i];
+                out.push_str(&format!("{code:<column$}#{comment}"));
+            }
+            (Some(code), None) => out.push_str(code),
+            (None, comment) => {
+                out.push('#');
+                out.push_str(comment.unwrap_or_default());
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// Splits the lines into maximal runs of consecutive lines with the same `Some` key and no
+/// blank line between them; every other line is a run of its own.
+fn runs<K: PartialEq>(
+    lines: &[Line],
+    key: impl Fn(&Line) -> Option<K>,
+) -> Vec<std::ops::Range<usize>> {
+    let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+    let mut previous: Option<K> = None;
+    for (i, line) in lines.iter().enumerate() {
+        let current = key(line);
+        let joins = current.is_some() && current == previous && !line.blank_before;
+        match runs.last_mut() {
+            Some(run) if joins => run.end = i + 1,
+            _ => runs.push(i..i + 1),
+        }
+        previous = current;
+    }
+    runs
+}
+
+/// Column widths shared by a run of aligned lines.
+#[derive(Default)]
+struct Widths {
+    /// The longest state or kind name.
+    name: usize,
+    /// The longest `grip open,` / `grip closed,`.
+    grip: usize,
+}
+
+impl Widths {
+    fn of(grammar: &Grammar, lines: &[Line]) -> Self {
+        let mut widths = Widths::default();
+        for line in lines {
+            let Content::Item(i) = line.content else {
+                continue;
+            };
+            match grammar.items.get(i) {
+                Some(Item::State(s)) => {
+                    widths.name = widths.name.max(s.name.name.len());
+                    widths.grip = widths.grip.max(grip_text(s).len());
+                }
+                Some(Item::Kind(k)) => widths.name = widths.name.max(k.name.name.len()),
+                _ => {}
+            }
+        }
+        widths
+    }
+}
+
+/// What an output line shows.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Content {
+    /// The `grammar NAME` line.
+    Header,
+    /// The declaration `items[i]`.
+    Item(usize),
+    /// A comment on its own line (its text is in `trailing`).
+    Comment,
+}
+
+/// One line of the output and where its content is in the source.
+struct Line {
+    content: Content,
+    /// The comment text: after the code, or the whole line for [`Content::Comment`].
+    trailing: Option<String>,
+    /// Source range the line stands for, to find blank lines between lines.
+    start: usize,
+    end: usize,
+    blank_before: bool,
+}
+
+/// A header or declaration: where it is in the source.
+struct Anchor {
+    content: Content,
+    start: usize,
+    end: usize,
+}
+
+/// The output lines in source order, with comments placed and blank lines found.
+fn layout(grammar: &Grammar) -> Vec<Line> {
+    let text = grammar.span.file.text();
+    let clamp = |offset: usize| offset.min(text.len());
+    let mut anchors = vec![Anchor {
+        content: Content::Header,
+        start: header_start(grammar),
+        end: clamp(grammar.name.span.end),
+    }];
+    anchors.extend(grammar.items.iter().enumerate().map(|(i, item)| Anchor {
+        content: Content::Item(i),
+        start: clamp(item.span().start),
+        end: clamp(item.span().end),
+    }));
+
+    // Comments placed before an anchor (own-line or interior), and trailing ones.
+    let mut before: Vec<Vec<(usize, usize, String)>> = vec![Vec::new(); anchors.len() + 1];
+    let mut trailing: Vec<Option<(usize, String)>> = vec![None; anchors.len()];
+    for comment in &grammar.comments {
+        let (start, end) = (clamp(comment.span.start), clamp(comment.span.end));
+        let owner = anchors
+            .iter()
+            .rposition(|a| a.start <= start && a.start < a.end);
+        let slot = match owner {
+            Some(a) if start < anchors[a].end => Placement::Before(a, anchors[a].start),
+            Some(a) if !has_newline(text, anchors[a].end, start) && trailing[a].is_none() => {
+                Placement::Trailing(a)
+            }
+            Some(a) => Placement::Before(a + 1, start),
+            None => Placement::Before(0, start),
+        };
+        match slot {
+            Placement::Trailing(a) => trailing[a] = Some((end, comment.text.clone())),
+            Placement::Before(a, at) => before[a].push((at, end, comment.text.clone())),
+        }
+    }
+
+    let mut lines = Vec::new();
+    for (a, anchor) in anchors.iter().enumerate() {
+        for (at, end, text) in before[a].drain(..) {
+            lines.push(comment_line(at, end.max(at), text));
+        }
+        let (end, comment) = match trailing[a].take() {
+            Some((end, text)) => (end, Some(text)),
+            None => (anchor.end, None),
+        };
+        lines.push(Line {
+            content: anchor.content,
+            trailing: comment,
+            start: anchor.start,
+            end,
+            blank_before: false,
+        });
+    }
+    for (at, end, text) in before[anchors.len()].drain(..) {
+        lines.push(comment_line(at, end, text));
+    }
+    for i in 1..lines.len() {
+        let (from, to) = (lines[i - 1].end, lines[i].start);
+        lines[i].blank_before = newlines(text, from, to) >= 2;
+    }
+    lines
+}
+
+/// Where a comment goes.
+enum Placement {
+    /// On its own line before anchor `.0`, standing for source offset `.1`.
+    Before(usize, usize),
+    /// At the end of anchor `.0`'s line.
+    Trailing(usize),
+}
+
+fn comment_line(start: usize, end: usize, text: String) -> Line {
+    Line {
+        content: Content::Comment,
+        trailing: Some(text),
+        start,
+        end,
+        blank_before: false,
+    }
+}
+
+/// The offset of the `grammar` keyword: the first code outside whitespace and comments.
+fn header_start(grammar: &Grammar) -> usize {
+    let text = grammar.span.file.text();
+    let limit = grammar.name.span.start.min(text.len());
+    let mut at = 0;
+    while at < limit {
+        if let Some(c) = grammar.comments.iter().find(|c| c.span.start == at) {
+            at = c.span.end.max(at + 1);
+        } else if text.as_bytes()[at].is_ascii_whitespace() {
+            at += 1;
+        } else {
+            break;
+        }
+    }
+    at.min(limit)
+}
+
+fn newlines(text: &str, from: usize, to: usize) -> usize {
+    let (from, to) = (from.min(text.len()), to.min(text.len()));
+    text.as_bytes()
+        .get(from.min(to)..to)
+        .map_or(0, |gap| gap.iter().filter(|&&b| b == b'\n').count())
+}
+
+fn has_newline(text: &str, from: usize, to: usize) -> bool {
+    newlines(text, from, to) > 0
+}
+
+/// The item kinds whose consecutive lines are aligned.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Aligned {
+    State,
+    Kind,
+}
+
+fn aligned(grammar: &Grammar, line: &Line) -> Option<Aligned> {
+    match line.content {
+        Content::Item(i) => match grammar.items.get(i) {
+            Some(Item::State(_)) => Some(Aligned::State),
+            Some(Item::Kind(_)) => Some(Aligned::Kind),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// The code of a line (`None` for a comment line), padded to its run's `widths`.
+fn code(grammar: &Grammar, line: &Line, widths: &Widths) -> Option<String> {
+    let i = match line.content {
+        Content::Header => return Some(format!("grammar {}", grammar.name.name)),
+        Content::Comment => return None,
+        Content::Item(i) => i,
+    };
+    let (name_width, grip_width) = (widths.name, widths.grip);
+    Some(match grammar.items.get(i)? {
+        Item::State(state) => {
+            let name = &state.name.name;
+            let grip = grip_text(state);
+            let holds = match &state.holds {
+                Holds::Nothing(_) => "nothing".to_owned(),
+                Holds::Object(pattern) => pattern_text(pattern),
+            };
+            format!("state {name:<name_width$} = {grip:<grip_width$} holds {holds}")
+        }
+        Item::Kind(decl) => {
+            let name = &decl.name.name;
+            format!("kind {name:<name_width$} = {}", pattern_text(&decl.pattern))
+        }
+        Item::Initial(decl) => format!("initial {}", decl.state.name),
+        Item::Transition(t) => {
+            let mut text = format!(
+                "on {}{} from {} to {}",
+                event_text(&t.event),
+                guard_text(t.guard.as_ref()),
+                names(t.from.iter().map(|s| s.name.as_str())),
+                t.to.name
+            );
+            if !t.actions.is_empty() {
+                text.push_str(" do ");
+                text.push_str(
+                    &t.actions
+                        .iter()
+                        .map(call_text)
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                );
+            }
+            text
+        }
+        Item::Ignore(decl) => format!(
+            "ignore {}{} from {}",
+            event_text(&decl.event),
+            guard_text(decl.guard.as_ref()),
+            names(decl.from.iter().map(|s| s.name.as_str()))
+        ),
+        Item::Property(p) => match &p.kind {
+            PropertyKind::Never {
+                action,
+                at,
+                unless_holds,
+            } => {
+                let mut text = format!("property never {}", action.name);
+                if let Some(at) = at {
+                    text.push_str(" at ");
+                    text.push_str(&pattern_text(at));
+                }
+                if let Some(held) = unless_holds {
+                    text.push_str(" unless holds ");
+                    text.push_str(&pattern_text(held));
+                }
+                text
+            }
+            PropertyKind::AlwaysReaches { state } => {
+                format!("property always reaches {}", state.name)
+            }
+        },
+    })
+}
+
+fn grip_text(state: &StateDecl) -> String {
+    match state.grip {
+        Grip::Open => "grip open,".to_owned(),
+        Grip::Closed => "grip closed,".to_owned(),
+    }
+}
+
+fn names<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    names.collect::<Vec<_>>().join(", ")
+}
+
+fn pattern_text(pattern: &Pattern) -> String {
+    if pattern.literals.is_empty() {
+        return "any".to_owned();
+    }
+    pattern
+        .literals
+        .iter()
+        .map(|l| format!("{}{}", if l.negated { "!" } else { "" }, l.name.name))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn event_text(event: &EventSpec) -> String {
+    match &event.kind {
+        EventKind::Intent { at } => {
+            format!(
+                "intent at {}",
+                at.iter().map(pattern_text).collect::<Vec<_>>().join(", ")
+            )
+        }
+        EventKind::GraspLost => "grasp_lost".to_owned(),
+        EventKind::ActionFailed => "action_failed".to_owned(),
+        EventKind::Entry => "entry".to_owned(),
+    }
+}
+
+/// ` when CONDITION`, or nothing.
+fn guard_text(guard: Option<&Guard>) -> String {
+    guard.map_or_else(String::new, |g| format!(" when {}", guard_expr(&g.expr)))
+}
+
+/// A condition with parentheses only where the structure needs them: around an `or` inside
+/// an `and`, `not` or another `or`, and around an `and` inside an `and` or a `not`.
+fn guard_expr(expr: &GuardExpr) -> String {
+    let group = |e: &GuardExpr, inside_or: bool| match e {
+        GuardExpr::Any(_) => format!("({})", guard_expr(e)),
+        GuardExpr::All(_) if !inside_or => format!("({})", guard_expr(e)),
+        _ => guard_expr(e),
+    };
+    match expr {
+        GuardExpr::Class(class) => format!("class {}", class.name),
+        GuardExpr::Not(inner) => format!("not {}", group(inner, false)),
+        GuardExpr::All(parts) => parts
+            .iter()
+            .map(|p| group(p, false))
+            .collect::<Vec<_>>()
+            .join(" and "),
+        GuardExpr::Any(parts) => parts
+            .iter()
+            .map(|p| group(p, true))
+            .collect::<Vec<_>>()
+            .join(" or "),
+    }
+}
+
+fn call_text(call: &ActionCall) -> String {
+    if call.args.is_empty() {
+        return call.name.name.clone();
+    }
+    let args: Vec<String> = call
+        .args
+        .iter()
+        .map(|arg| match arg {
+            Arg::Value(value) => value.name.clone(),
+            Arg::Param { name, value, .. } => format!("{} = {}", name.name, number(*value)),
+        })
+        .collect();
+    format!("{}({})", call.name.name, args.join(", "))
+}
+
+/// The shortest decimal that reads back as `value`; scientific when that is much shorter.
+fn number(value: f64) -> String {
+    let plain = format!("{value}");
+    let scientific = format!("{value:e}");
+    if plain.len() <= scientific.len() + 4 {
+        plain
+    } else {
+        scientific
+    }
+}
