@@ -156,8 +156,14 @@ pub fn diagnostic(file: &SourceFile, error: &Error<Rule>) -> Diagnostic {
         InputLocation::Pos(at) => at,
         InputLocation::Span((start, _)) => start,
     };
-    let at = at.min(file.text().len());
-    let span = file.span(at, token_at(file.text(), at));
+    let text = file.text();
+    // At the end of the file, point just past the last code rather than at an empty line.
+    let span = if at >= text.len() {
+        let end = text.trim_end().len();
+        file.span(end, end)
+    } else {
+        file.span(at, token_at(text, at))
+    };
     match &error.variant {
         ErrorVariant::ParsingError { positives, .. } => expected(span, positives),
         // pest's only custom error: its guard against running out of stack.
@@ -215,10 +221,22 @@ fn expected(span: Span, positives: &[Rule]) -> Diagnostic {
 /// The most useful hint for a syntax error at `span` (holding `token`), if any.
 fn help(span: &Span, token: &str, positives: &[Rule]) -> Option<String> {
     let before = words_before(span);
+    let text = span.file.text();
+    if token == "any" && text[..span.start].trim_end().ends_with('!') {
+        return Some("`any` matches every object and cannot be negated".to_owned());
+    }
     if is_keyword(token) && positives.iter().all(|r| is_name(*r)) {
-        return Some(format!(
-            "`{token}` is a keyword, so it cannot be used as a name; choose another name (e.g. `{token}_`)"
-        ));
+        // `state to = ...`: the keyword is meant as a name; otherwise a name is missing.
+        return Some(if text[span.end..].trim_start().starts_with('=') {
+            format!(
+                "`{token}` is a keyword, so it cannot be used as a name; choose another name (e.g. `{token}_`)"
+            )
+        } else {
+            format!("a name is missing before `{token}` (a keyword, which cannot be a name)")
+        });
+    }
+    if token == ";" {
+        return Some("declarations need no `;`: each one starts with its keyword".to_owned());
     }
     if positives.contains(&Rule::kw_grammar) {
         return Some("a grammar file starts with `grammar NAME`".to_owned());
