@@ -69,11 +69,18 @@ fn syntax_errors_render_as_expected() {
     let mut failures = Vec::new();
     for case in cases("tests/syntax") {
         let Err(diagnostic) = grammar::parse(&load(&case)) else {
-            failures.push(format!("{} parses, but it is a syntax error case", case.display()));
+            failures.push(format!(
+                "{} parses, but it is a syntax error case",
+                case.display()
+            ));
             continue;
         };
         if !diagnostic.code.starts_with("E00") || !diagnostic.is_error() {
-            failures.push(format!("{}: code {} is not a grammar-layer error", case.display(), diagnostic.code));
+            failures.push(format!(
+                "{}: code {} is not a grammar-layer error",
+                case.display(),
+                diagnostic.code
+            ));
         }
         let human = render::human(&diagnostic);
         let json = serde_json::to_string_pretty(&render::json(&diagnostic)).expect("JSON") + "\n";
@@ -97,7 +104,10 @@ fn grammars_format_as_expected() {
             failures.push(format!("{}: formatting is not idempotent", case.display()));
         }
         if !again.same_as(&tree) {
-            failures.push(format!("{}: the formatted grammar means something else", case.display()));
+            failures.push(format!(
+                "{}: the formatted grammar means something else",
+                case.display()
+            ));
         }
     }
     report(failures);
@@ -108,6 +118,11 @@ fn the_repository_grammars_are_canonical() {
     for case in cases("grammars") {
         let file = load(&case);
         let tree = grammar::parse(&file).unwrap_or_else(|d| panic!("{}", render::human(&d)));
-        assert_eq!(grammar::format(&tree), file.text(), "{} is not canonical", case.display());
+        assert_eq!(
+            grammar::format(&tree),
+            file.text(),
+            "{} is not canonical",
+            case.display()
+        );
     }
 }
