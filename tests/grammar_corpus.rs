@@ -126,3 +126,22 @@ fn the_repository_grammars_are_canonical() {
         );
     }
 }
+
+#[test]
+fn large_grammars_format_line_by_line() {
+    let mut text = String::from("grammar big\n");
+    for i in 0..5_000 {
+        text.push_str(&format!("state s{i} = grip open, holds G  # state {i}\n"));
+        text.push_str(&format!(
+            "on intent at any from s{i} to s{i} do reach(gaze)  # move {i}\n"
+        ));
+    }
+    let tree = grammar::parse(&SourceFile::new("big", text.as_str())).expect("parses");
+    let formatted = grammar::format(&tree);
+    assert_eq!(formatted.lines().count(), 10_001);
+    let again = grammar::parse(&SourceFile::new("big", formatted.as_str())).expect("parses");
+    assert!(
+        grammar::format(&again) == formatted,
+        "formatting is idempotent"
+    );
+}

@@ -133,3 +133,43 @@ fn same_as_ignores_layout_only() {
     assert!(a.same_as(&b));
     assert!(!a.same_as(&c));
 }
+
+#[test]
+fn keywords_are_not_names_but_words_containing_them_are() {
+    const KEYWORDS: &str = "grammar state initial kind on ignore from to do when property never \
+        always reaches unless holds at intent grasp_lost action_failed entry grip open closed \
+        nothing any not and or class";
+    for keyword in KEYWORDS.split_whitespace() {
+        assert!(gazegrammar::grammar::is_keyword(keyword), "{keyword}");
+        let as_name = format!("grammar t\ninitial {keyword}\n");
+        let error = parse(&SourceFile::new("t", as_name)).expect_err(keyword);
+        assert_eq!(error.code, "E001");
+        assert_eq!(error.span.text(), keyword);
+        for name in [
+            format!("{keyword}x"),
+            format!("x{keyword}"),
+            format!("{keyword}_1"),
+        ] {
+            let text = format!("grammar t\ninitial {name}\n");
+            let g = parse(&SourceFile::new("t", text)).unwrap_or_else(|d| panic!("{name}: {d:?}"));
+            let Item::Initial(initial) = &g.items[0] else {
+                panic!("an initial declaration")
+            };
+            assert_eq!(initial.state.name, name);
+        }
+    }
+}
+
+#[test]
+fn line_and_column_of_spans_count_characters() {
+    let file = SourceFile::new("t", "# é\ngrammar t\nkind kö = G # ü\n");
+    let error = parse(&file).expect_err("ö is not a name character");
+    assert_eq!(error.span.start_line_col(), (3, 7));
+    assert_eq!(error.span.text(), "ö");
+    let file = SourceFile::new("t", "# é\ngrammar t\nkind k = Gé\n");
+    let error = parse(&file).expect_err("é is not a name character");
+    assert_eq!(
+        (error.span.start_line_col(), error.span.end_line_col()),
+        ((3, 11), (3, 12))
+    );
+}

@@ -168,9 +168,11 @@ fn layout(grammar: &Grammar) -> Vec<Line> {
     let mut trailing: Vec<Option<(usize, String)>> = vec![None; anchors.len()];
     for comment in &grammar.comments {
         let (start, end) = (clamp(comment.span.start), clamp(comment.span.end));
-        let owner = anchors
+        // The last non-empty header or declaration starting at or before the comment.
+        let starts_before = anchors.partition_point(|a| a.start <= start);
+        let owner = anchors[..starts_before]
             .iter()
-            .rposition(|a| a.start <= start && a.start < a.end);
+            .rposition(|a| a.start < a.end);
         let slot = match owner {
             Some(a) if start < anchors[a].end => Placement::Before(a, anchors[a].start),
             Some(a) if !has_newline(text, anchors[a].end, start) && trailing[a].is_none() => {

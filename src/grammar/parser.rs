@@ -92,15 +92,8 @@ impl Builder<'_> {
     /// The span of a pair without the whitespace and comments pest may include at its end.
     fn span(&self, pair: &Pair<'_, Rule>) -> Span {
         let outer = pair.as_span();
-        let end = pair
-            .clone()
-            .into_inner()
-            .flatten()
-            .filter(|p| p.clone().into_inner().next().is_none())
-            .map(|p| p.as_span().end())
-            .max()
-            .unwrap_or(outer.end());
-        self.file.span(outer.start(), end)
+        self.file
+            .span(outer.start(), outer.start() + code_len(outer.as_str()))
     }
 
     /// An error for a tree shape the pest grammar cannot produce (a bug, never bad input).
@@ -403,6 +396,19 @@ impl Builder<'_> {
             }
         };
         Ok(PropertyDecl { kind, span })
+    }
+}
+
+/// The length of `text` without trailing whitespace and comments. The language has no string
+/// literals, so a `#` always starts a comment that runs to the end of its line.
+fn code_len(text: &str) -> usize {
+    let mut code = text.trim_end();
+    loop {
+        let line_start = code.rfind('\n').map_or(0, |i| i + 1);
+        match code[line_start..].find('#') {
+            Some(hash) => code = code[..line_start + hash].trim_end(),
+            None => return code.len(),
+        }
     }
 }
 
