@@ -1,1 +1,4 @@
-//! Placeholder: filled in by its issue.
+//! Layer 6: implementations of the engine's `Arm` and `Glove` traits.
+
+#[cfg(feature = "ur")]
+pub mod ur;
