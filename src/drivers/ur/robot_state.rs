@@ -170,7 +170,7 @@ pub enum RobotMessage {
 #[derive(Clone, Debug, PartialEq)]
 pub enum PrimaryPackage {
     /// Type 16.
-    State(RobotState),
+    State(Box<RobotState>),
     /// Type 20.
     Message {
         /// Controller time, µs.
@@ -367,7 +367,7 @@ fn decode_message(body: &[u8]) -> Result<PrimaryPackage, RobotStateError> {
 /// Decodes one package from its type and body (the bytes after the 5-byte header).
 pub fn decode(kind: u8, body: &[u8]) -> Result<PrimaryPackage, RobotStateError> {
     match kind {
-        ROBOT_STATE => decode_state(body).map(PrimaryPackage::State),
+        ROBOT_STATE => decode_state(body).map(|s| PrimaryPackage::State(Box::new(s))),
         ROBOT_MESSAGE => decode_message(body),
         other => Ok(PrimaryPackage::Other { kind: other }),
     }

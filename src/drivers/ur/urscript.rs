@@ -348,7 +348,7 @@ mod tests {
                     offset: ScriptPose::new([0.0, 0.0, 0.15, 0.0, 0.0, 0.0]).unwrap(),
                 },
                 Command::move_l(
-                    ScriptPose::new([0.5, -0.2, 0.3, 0.0, 3.14, 0.0]).unwrap(),
+                    ScriptPose::new([0.5, -0.2, 0.3, 0.0, 3.1, 0.0]).unwrap(),
                     1.2,
                     0.25,
                 )
@@ -361,7 +361,7 @@ mod tests {
         };
         assert_eq!(
             program.to_script(),
-            "def gg_move_3():\n  set_tcp(p[0, 0, 0.15, 0, 0, 0])\n  movel(p[0.5, -0.2, 0.3, 0, 3.14, 0], a=1.2, v=0.25)\n  write_output_integer_register(24, 3)\nend\n"
+            "def gg_move_3():\n  set_tcp(p[0, 0, 0.15, 0, 0, 0])\n  movel(p[0.5, -0.2, 0.3, 0, 3.1, 0], a=1.2, v=0.25)\n  write_output_integer_register(24, 3)\nend\n"
         );
     }
 
