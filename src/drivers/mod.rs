@@ -1,1 +1,4 @@
-//! Placeholder: filled in by its issue.
+//! Layer 6: implementations of the engine's [`Arm`](crate::engine::Arm) and
+//! [`Glove`](crate::engine::Glove) traits: the in-process simulated twins, and the devices.
+
+pub mod sim;

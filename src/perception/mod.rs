@@ -4,6 +4,7 @@
 //! types from `catalog` (class ids, affordance sets); never `grammar` or `machine`.
 
 pub mod frames;
+pub mod grasp;
 pub mod observation;
 
 pub use observation::{GazedObject, Observation, Region};
