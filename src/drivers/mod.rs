@@ -1,4 +1,6 @@
-//! Layer 6: implementations of the engine's `Arm` and `Glove` traits.
+//! Layer 6: implementations of the engine's [`Arm`](crate::engine::Arm) and
+//! [`Glove`](crate::engine::Glove) traits: the in-process simulated twins, and the devices.
 
+pub mod sim;
 #[cfg(feature = "ur")]
 pub mod ur;
