@@ -19,3 +19,5 @@ pub mod engine;
 pub mod grammar;
 pub mod machine;
 pub mod perception;
+#[cfg(feature = "ur")]
+pub mod ursim;

@@ -5,6 +5,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod ursim;
+
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
 #[derive(Parser, Debug)]
 #[command(name = "gazegrammar", version, about, long_about = None)]
@@ -14,9 +16,14 @@ pub struct Cli {
 }
 
 #[derive(Subcommand, Debug)]
-enum Command {}
+enum Command {
+    /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
+    Ursim(ursim::UrsimArgs),
+}
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> ExitCode {
-    match cli.command {}
+    match cli.command {
+        Command::Ursim(args) => ursim::run(args),
+    }
 }
