@@ -1,0 +1,539 @@
+//! The UR10 as an [`Arm`]: URScript programs on the secondary port start motions, RTDE
+//! reports progress and faults, the dashboard recovers protective stops. Poll-driven with time
+//! passed in; network reads never block longer than the configured timeout; a lost link is a
+//! fault, and the driver reconnects with backoff.
+
+use std::net::SocketAddr;
+use std::time::Duration;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+use crate::drivers::sim::kinematics::{Joints, UR10, UR10_LIMITS};
+use crate::engine::{
+    AngularLimits, Arm, ArmError, ArmFault, ArmStatus, LinearLimits, Pose, ToolRotation,
+    Unreachable,
+};
+
+use super::backoff::Backoff;
+use super::dashboard_client::DashboardClient;
+use super::modes::{RuntimeState, SafetyMode};
+use super::motion_monitor::{ArmSample, MotionMonitor, MoveEvent, Tolerances};
+use super::robot_state::RobotMessage;
+use super::rtde_client::{OutputSample, RtdeClient};
+use super::rtde_value::RtdeValue;
+use super::script_client::ScriptClient;
+use super::urscript::{Command, OutputIntRegister, Program, ProgramName, ScriptPose};
+
+/// Where the controller is and how to talk to it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrArmConfig {
+    /// RTDE (30004).
+    pub rtde: SocketAddr,
+    /// Secondary script port (30002).
+    pub secondary: SocketAddr,
+    /// Dashboard (29999).
+    pub dashboard: SocketAddr,
+    /// RTDE output frequency: 125 (CB3) or 500 (e-Series) Hz.
+    pub frequency_hz: f64,
+    /// The TCP offset from the flange `[x, y, z, rx, ry, rz]` (m, rad), set before each move.
+    pub tcp_offset: [f64; 6],
+    /// The output integer register the programs write their move id to (24–47).
+    pub progress_register: u8,
+    /// Deceleration of `stop`, m/s².
+    pub stop_deceleration_m_s2: f64,
+    /// Timeout of every connect and blocking read.
+    pub io_timeout: Duration,
+    /// Completion and watchdog thresholds.
+    pub tolerances: Tolerances,
+    /// First reconnect delay and its ceiling.
+    pub reconnect: (Duration, Duration),
+}
+
+impl UrArmConfig {
+    /// The standard ports of a controller at `host`.
+    pub fn standard(host: std::net::IpAddr) -> Self {
+        UrArmConfig {
+            rtde: SocketAddr::new(host, 30004),
+            secondary: SocketAddr::new(host, 30002),
+            dashboard: SocketAddr::new(host, 29999),
+            frequency_hz: 125.0,
+            tcp_offset: [0.0; 6],
+            progress_register: 24,
+            stop_deceleration_m_s2: 2.0,
+            io_timeout: Duration::from_millis(500),
+            tolerances: Tolerances::default(),
+            reconnect: (Duration::from_millis(50), Duration::from_secs(2)),
+        }
+    }
+}
+
+/// The RTDE outputs the driver reads, in recipe order.
+const OUTPUTS: [&str; 8] = [
+    "actual_q",
+    "actual_TCP_pose",
+    "actual_TCP_speed",
+    "tcp_offset",
+    "robot_mode",
+    "safety_mode",
+    "runtime_state",
+    "PROGRESS_REGISTER",
+];
+
+struct Link {
+    rtde: RtdeClient,
+    script: ScriptClient,
+}
+
+/// The UR10 driver.
+pub struct UrArm {
+    config: UrArmConfig,
+    register: OutputIntRegister,
+    tcp: Isometry3<f64>,
+    link: Option<Link>,
+    monitor: MotionMonitor,
+    backoff: Backoff,
+    next_attempt_s: f64,
+    pose: Pose,
+    q: Joints,
+    status: ArmStatus,
+    safety: Option<SafetyMode>,
+    next_move_id: i32,
+    last_error: Option<String>,
+}
+
+fn six_to_iso(v: &[f64; 6]) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(v[0], v[1], v[2]),
+        UnitQuaternion::from_scaled_axis(Vector3::new(v[3], v[4], v[5])),
+    )
+}
+
+fn iso_to_six(iso: &Isometry3<f64>) -> [f64; 6] {
+    let t = iso.translation.vector;
+    let r = iso.rotation.scaled_axis();
+    [t.x, t.y, t.z, r.x, r.y, r.z]
+}
+
+fn connection(e: impl std::fmt::Display) -> ArmError {
+    ArmError::Connection(e.to_string())
+}
+
+fn invalid(e: impl std::fmt::Display) -> ArmError {
+    ArmError::InvalidCommand(if e.to_string().contains("finite") {
+        "a value is not finite"
+    } else {
+        "a value is out of range"
+    })
+}
+
+impl UrArm {
+    /// Connects to the controller (RTDE and the secondary port) and reads the arm's state.
+    pub fn connect(config: UrArmConfig, now_s: f64) -> Result<Self, ArmError> {
+        let register = OutputIntRegister::new(config.progress_register).map_err(invalid)?;
+        let tcp_pose = ScriptPose::new(config.tcp_offset).map_err(invalid)?;
+        let mut arm = UrArm {
+            monitor: MotionMonitor::new(config.tolerances),
+            backoff: Backoff::new(config.reconnect.0, config.reconnect.1),
+            tcp: six_to_iso(&tcp_pose.values()),
+            register,
+            config,
+            link: None,
+            next_attempt_s: now_s,
+            pose: Pose::from_nalgebra(&Isometry3::identity()),
+            q: [0.0; 6],
+            status: ArmStatus::Steady,
+            safety: None,
+            next_move_id: 1,
+            last_error: None,
+        };
+        arm.link = Some(arm.open_link()?);
+        let sample = arm
+            .link
+            .as_mut()
+            .map(|l| l.rtde.receive())
+            .transpose()
+            .map_err(connection)?;
+        if let Some(sample) = sample {
+            arm.read_sample(&sample, now_s);
+        }
+        Ok(arm)
+    }
+
+    fn open_link(&self) -> Result<Link, ArmError> {
+        let timeout = self.config.io_timeout;
+        let mut rtde = RtdeClient::connect(self.config.rtde, timeout).map_err(connection)?;
+        let names: Vec<String> = OUTPUTS
+            .iter()
+            .map(|n| {
+                if *n == "PROGRESS_REGISTER" {
+                    self.register.rtde_name()
+                } else {
+                    n.to_string()
+                }
+            })
+            .collect();
+        rtde.setup_outputs(&names, self.config.frequency_hz)
+            .map_err(connection)?;
+        rtde.start().map_err(connection)?;
+        let script = ScriptClient::connect(self.config.secondary, timeout).map_err(connection)?;
+        Ok(Link { rtde, script })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &UrArmConfig {
+        &self.config
+    }
+
+    /// The joints at the last poll, rad.
+    pub fn joints(&self) -> Joints {
+        self.q
+    }
+
+    /// The safety mode at the last poll.
+    pub fn safety_mode(&self) -> Option<SafetyMode> {
+        self.safety
+    }
+
+    /// Why the last link or program failed, for reports.
+    pub fn last_error(&self) -> Option<&str> {
+        self.last_error.as_deref()
+    }
+
+    /// True while connected.
+    pub fn is_connected(&self) -> bool {
+        self.link.is_some()
+    }
+
+    /// Powers the arm on and releases the brakes through the dashboard.
+    pub fn power_up(&mut self) -> Result<(), ArmError> {
+        let mut d = DashboardClient::connect(self.config.dashboard, self.config.io_timeout)
+            .map_err(connection)?;
+        d.power_up().map_err(connection)
+    }
+
+    /// Turns one sample into pose, joints and monitor events.
+    fn read_sample(&mut self, sample: &OutputSample, now_s: f64) -> Option<MoveEvent> {
+        let v = &sample.values;
+        let six = |i: usize| v.get(i).and_then(RtdeValue::as_vector6d);
+        let int = |i: usize| v.get(i).and_then(RtdeValue::as_i64);
+        let (Some(q), Some(tcp), Some(speed), Some(offset)) = (six(0), six(1), six(2), six(3))
+        else {
+            return None;
+        };
+        if ![q, tcp, speed, offset]
+            .iter()
+            .flatten()
+            .all(|x| x.is_finite())
+        {
+            // Garbage from the controller never becomes a pose or a completion.
+            self.last_error = Some("non-finite values in an RTDE data package".into());
+            return None;
+        }
+        self.q = q;
+        let flange = six_to_iso(&tcp) * six_to_iso(&offset).inverse();
+        self.pose = Pose::from_nalgebra(&(flange * self.tcp));
+        let safety = int(5)
+            .and_then(|c| i32::try_from(c).ok())
+            .and_then(SafetyMode::from_code);
+        self.safety = safety;
+        let runtime = int(6)
+            .and_then(|c| u32::try_from(c).ok())
+            .and_then(RuntimeState::from_code);
+        let register = int(7)
+            .and_then(|c| i32::try_from(c).ok())
+            .unwrap_or(i32::MIN);
+        let arm_sample = ArmSample {
+            received_s: now_s,
+            tcp: self.pose,
+            speed_m_s: Vector3::new(speed[0], speed[1], speed[2]).norm(),
+            speed_rad_s: Vector3::new(speed[3], speed[4], speed[5]).norm(),
+            runtime,
+            safety,
+            register,
+        };
+        Some(self.monitor.observe(&arm_sample))
+    }
+
+    fn apply(&mut self, event: MoveEvent) {
+        match (event, self.status) {
+            (MoveEvent::Fault(fault), ArmStatus::Fault(_)) => self.status = ArmStatus::Fault(fault),
+            (MoveEvent::Fault(fault), _) => self.status = ArmStatus::Fault(fault),
+            (_, ArmStatus::Fault(_)) => {}
+            (MoveEvent::Moving(_), _) => self.status = ArmStatus::Moving,
+            (MoveEvent::Done, _) => self.status = ArmStatus::Steady,
+            (MoveEvent::Idle, ArmStatus::Moving) => self.status = ArmStatus::Steady,
+            (MoveEvent::Idle, _) => {}
+        }
+    }
+
+    /// Drops the link after a failure; a move in progress becomes a lost-connection fault.
+    fn lose_link(&mut self, now_s: f64, why: String) {
+        self.link = None;
+        self.last_error = Some(why);
+        self.monitor.clear();
+        self.status = ArmStatus::Fault(ArmFault::ConnectionLost);
+        self.next_attempt_s = now_s + self.backoff.next_delay().as_secs_f64();
+    }
+
+    fn send(&mut self, now_s: f64, program: &Program) -> Result<(), ArmError> {
+        let Some(link) = &mut self.link else {
+            return Err(ArmError::Faulted(ArmFault::ConnectionLost));
+        };
+        if let Err(e) = link.script.send(program) {
+            self.lose_link(now_s, e.to_string());
+            return Err(ArmError::Faulted(ArmFault::ConnectionLost));
+        }
+        Ok(())
+    }
+
+    fn ready(&self) -> Result<(), ArmError> {
+        match self.status {
+            ArmStatus::Fault(f) => Err(ArmError::Faulted(f)),
+            ArmStatus::Moving => Err(ArmError::Busy),
+            ArmStatus::Steady if self.link.is_none() => {
+                Err(ArmError::Faulted(ArmFault::ConnectionLost))
+            }
+            ArmStatus::Steady => Ok(()),
+        }
+    }
+
+    fn program(&mut self, commands: Vec<Command>) -> Result<(i32, Program), ArmError> {
+        let id = self.next_move_id;
+        self.next_move_id = self.next_move_id.checked_add(1).unwrap_or(1);
+        let name = ProgramName::new(&format!("gg_move_{id}")).map_err(invalid)?;
+        let mut commands = commands;
+        commands.push(Command::WriteOutputIntRegister {
+            register: self.register,
+            value: id,
+        });
+        Ok((id, Program { name, commands }))
+    }
+
+    fn tcp_command(offset: &Isometry3<f64>) -> Result<Command, ArmError> {
+        Ok(Command::SetTcp {
+            offset: ScriptPose::new(iso_to_six(offset)).map_err(invalid)?,
+        })
+    }
+
+    /// Reads RTDE samples in order until one shows safety mode normal, so that samples sent
+    /// before the recovery cannot fault the arm again; bounded by the I/O timeout.
+    fn await_normal(&mut self, now_s: f64, fault: ArmFault) -> Result<(), ArmError> {
+        let budget =
+            (self.config.frequency_hz * self.config.io_timeout.as_secs_f64() * 2.0) as usize + 8;
+        for _ in 0..budget {
+            let Some(link) = &mut self.link else {
+                return Err(ArmError::Faulted(ArmFault::ConnectionLost));
+            };
+            let sample = link.rtde.receive().map_err(connection)?;
+            self.read_sample(&sample, now_s);
+            if self.safety == Some(SafetyMode::Normal) {
+                return Ok(());
+            }
+        }
+        Err(ArmError::Faulted(fault))
+    }
+
+    /// Joints that put the driver's TCP at `target`, nearest the current joints.
+    fn solve(&self, target: &Pose, near: &Joints) -> Result<Joints, Unreachable> {
+        let flange = target.to_nalgebra() * self.tcp.inverse();
+        let solutions = UR10.inverse(&flange)?;
+        UR10_LIMITS.nearest(&solutions, near)
+    }
+}
+
+impl Arm for UrArm {
+    fn move_linear(
+        &mut self,
+        now_s: f64,
+        target: &Pose,
+        limits: &LinearLimits,
+    ) -> Result<(), ArmError> {
+        if !target.is_finite() {
+            return Err(ArmError::InvalidCommand("target is not finite"));
+        }
+        self.ready()?;
+        self.check_reachable(target)?;
+        let motion = Command::move_l(
+            ScriptPose::new(iso_to_six(&target.to_nalgebra())).map_err(invalid)?,
+            limits.acceleration_m_s2,
+            limits.speed_m_s,
+        )
+        .map_err(invalid)?;
+        let (id, program) = self.program(vec![Self::tcp_command(&self.tcp)?, motion])?;
+        self.send(now_s, &program)?;
+        self.monitor.start(id, self.pose, *target, now_s);
+        self.status = ArmStatus::Moving;
+        Ok(())
+    }
+
+    fn rotate_tool(
+        &mut self,
+        now_s: f64,
+        rotation: &ToolRotation,
+        limits: &AngularLimits,
+    ) -> Result<(), ArmError> {
+        let finite = rotation
+            .pivot_m
+            .iter()
+            .chain(rotation.axis.iter())
+            .all(|c| c.is_finite())
+            && rotation.angle_rad.is_finite();
+        if !finite {
+            return Err(ArmError::InvalidCommand("rotation is not finite"));
+        }
+        if rotation.angle_rad.abs() > std::f64::consts::PI {
+            return Err(ArmError::InvalidCommand("rotation angle beyond pi"));
+        }
+        self.ready()?;
+        let target = rotation.end_pose(&self.pose);
+        self.check_reachable(&target)?;
+        // Set the TCP to the pivot, turn about it in the tool frame, restore the TCP.
+        let pivot = self.tcp * Translation3::from(rotation.pivot_m);
+        let turn = rotation.axis.into_inner() * rotation.angle_rad;
+        let motion = Command::move_l_tool(
+            ScriptPose::new([0.0, 0.0, 0.0, turn.x, turn.y, turn.z]).map_err(invalid)?,
+            limits.acceleration_rad_s2,
+            limits.speed_rad_s,
+        )
+        .map_err(invalid)?;
+        let commands = vec![
+            Self::tcp_command(&pivot)?,
+            motion,
+            Self::tcp_command(&self.tcp)?,
+        ];
+        let (id, program) = self.program(commands)?;
+        self.send(now_s, &program)?;
+        self.monitor.start(id, self.pose, target, now_s);
+        self.status = ArmStatus::Moving;
+        Ok(())
+    }
+
+    fn stop(&mut self, now_s: f64) -> Result<(), ArmError> {
+        let stop = Command::stop_l(self.config.stop_deceleration_m_s2).map_err(invalid)?;
+        let program = Program {
+            name: ProgramName::new("gg_stop").map_err(invalid)?,
+            commands: vec![stop],
+        };
+        if self.link.is_some() {
+            self.send(now_s, &program)?;
+            self.monitor.stopping();
+            return Ok(());
+        }
+        // Without the script link, ask the dashboard to stop the program.
+        let mut d = DashboardClient::connect(self.config.dashboard, self.config.io_timeout)
+            .map_err(connection)?;
+        d.command(super::dashboard::DashboardCommand::Stop)
+            .map(|_| ())
+            .map_err(connection)
+    }
+
+    fn poll(&mut self, now_s: f64) -> Result<ArmStatus, ArmError> {
+        if self.link.is_none() {
+            if now_s >= self.next_attempt_s {
+                match self.open_link() {
+                    Ok(link) => {
+                        self.link = Some(link);
+                        self.backoff.reset();
+                    }
+                    Err(e) => {
+                        self.last_error = Some(e.to_string());
+                        self.next_attempt_s = now_s + self.backoff.next_delay().as_secs_f64();
+                    }
+                }
+            }
+            return Ok(self.status);
+        }
+        let polled = self
+            .link
+            .as_mut()
+            .map(|l| (l.rtde.poll_latest(), l.script.poll()));
+        if let Some((rtde, script)) = polled {
+            match (rtde, script) {
+                (Err(e), _) => self.lose_link(now_s, e.to_string()),
+                (_, Err(e)) => self.lose_link(now_s, e.to_string()),
+                (Ok(sample), Ok(())) => {
+                    if let Some(event) = sample.and_then(|s| self.read_sample(&s, now_s)) {
+                        self.apply(event);
+                    }
+                    let messages = self
+                        .link
+                        .as_mut()
+                        .map(|l| l.script.take_messages())
+                        .unwrap_or_default();
+                    for m in messages {
+                        if let RobotMessage::RuntimeException { text, .. } = m {
+                            self.last_error = Some(text);
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(fault) = self.monitor.watchdog(now_s) {
+            // The stream went silent during a motion: stop the arm by every path left.
+            let _ = self.stop(now_s);
+            self.lose_link(now_s, "RTDE silent during a motion".into());
+            self.status = ArmStatus::Fault(fault);
+        }
+        Ok(self.status)
+    }
+
+    fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    fn status(&self) -> ArmStatus {
+        self.status
+    }
+
+    fn check_reachable(&self, target: &Pose) -> Result<(), ArmError> {
+        if !target.is_finite() {
+            return Err(ArmError::InvalidCommand("target is not finite"));
+        }
+        // The straight path must stay solvable without a configuration jump.
+        let mut q = self.q;
+        const SAMPLES: usize = 32;
+        for i in 1..=SAMPLES {
+            let p = self.pose.interpolate(target, i as f64 / SAMPLES as f64);
+            let next = self.solve(&p, &q).map_err(ArmError::Unreachable)?;
+            let jump = (0..6).map(|j| (next[j] - q[j]).abs()).fold(0.0, f64::max);
+            if jump > 0.5 {
+                return Err(ArmError::Unreachable(Unreachable::PathSingular));
+            }
+            q = next;
+        }
+        Ok(())
+    }
+
+    fn clear_fault(&mut self, now_s: f64) -> Result<(), ArmError> {
+        let ArmStatus::Fault(fault) = self.status else {
+            return Ok(());
+        };
+        match fault {
+            ArmFault::ProtectiveStop => {
+                let mut d = DashboardClient::connect(self.config.dashboard, self.config.io_timeout)
+                    .map_err(connection)?;
+                d.recover_protective_stop().map_err(connection)?;
+                self.await_normal(now_s, fault)?;
+            }
+            ArmFault::EmergencyStop => {
+                let mut d = DashboardClient::connect(self.config.dashboard, self.config.io_timeout)
+                    .map_err(connection)?;
+                if d.safety_mode().map_err(connection)?.is_emergency_stop() {
+                    return Err(ArmError::Faulted(fault));
+                }
+                d.power_up().map_err(connection)?;
+                self.await_normal(now_s, fault)?;
+            }
+            ArmFault::ConnectionLost => {
+                self.poll(now_s)?;
+                if self.link.is_none() {
+                    return Err(ArmError::Faulted(fault));
+                }
+            }
+            _ => {}
+        }
+        self.monitor.clear();
+        self.status = ArmStatus::Steady;
+        Ok(())
+    }
+}

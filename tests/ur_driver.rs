@@ -1,0 +1,205 @@
+//! The UR10 driver against `ursim` over real loopback sockets: moves complete by register,
+//! runtime state and steady TCP; rotation about the tool tip; faults stop the arm and latch.
+
+mod ur_support;
+
+use std::time::{Duration, Instant};
+
+use gazegrammar::drivers::ur::arm::UrArm;
+use gazegrammar::engine::{AngularLimits, Arm, ArmError, ArmFault, ArmStatus, ToolRotation};
+use gazegrammar::ursim::Fault;
+use nalgebra::{Point3, Vector3};
+
+use ur_support::*;
+
+#[test]
+fn a_linear_move_completes_at_the_target() {
+    let sim = ursim(0.2);
+    let start = Instant::now();
+    let mut arm = UrArm::connect(driver_config(&sim), now(start)).unwrap();
+    let home = arm.pose();
+    let target = offset(&home, 0.10, 0.05, -0.08);
+    arm.move_linear(now(start), &target, &LIMITS).unwrap();
+    assert_eq!(arm.status(), ArmStatus::Moving);
+    assert!(matches!(
+        arm.move_linear(now(start), &target, &LIMITS),
+        Err(ArmError::Busy)
+    ));
+    let status = poll_until(&mut arm, start, Duration::from_secs(5), |s| {
+        s != ArmStatus::Moving
+    });
+    assert_eq!(status, ArmStatus::Steady, "{:?}", arm.last_error());
+    assert!(
+        arm.pose().distance(&target) < 1e-3,
+        "{:?} vs {:?}",
+        arm.pose(),
+        target
+    );
+    let sim_tcp = sim.with_controller(|c| c.tcp_pose());
+    assert!((sim_tcp.translation.vector - target.position.coords).norm() < 1e-3);
+    assert_eq!(sim.with_controller(|c| c.output_int(24)), Some(1));
+}
+
+#[test]
+fn a_pour_rotates_about_the_tool_tip() {
+    let sim = ursim(0.2);
+    let start = Instant::now();
+    let mut arm = UrArm::connect(driver_config(&sim), now(start)).unwrap();
+    let before = arm.pose();
+    let pivot = Vector3::new(0.0, 0.0, 0.12);
+    let tip = |pose: &gazegrammar::engine::Pose| pose.to_nalgebra() * Point3::from(pivot);
+    let rotation = ToolRotation {
+        pivot_m: pivot,
+        axis: Vector3::x_axis(),
+        angle_rad: 0.6,
+    };
+    let limits = AngularLimits {
+        speed_rad_s: 1.0,
+        acceleration_rad_s2: 3.0,
+    };
+    arm.rotate_tool(now(start), &rotation, &limits).unwrap();
+    let status = poll_until(&mut arm, start, Duration::from_secs(5), |s| {
+        s != ArmStatus::Moving
+    });
+    assert_eq!(status, ArmStatus::Steady, "{:?}", arm.last_error());
+    let after = arm.pose();
+    assert!((tip(&before) - tip(&after)).norm() < 1e-3, "the tip moved");
+    assert!((before.angle_to(&after) - 0.6).abs() < 5e-3);
+    // The TCP offset is restored after the pour.
+    let offset = sim.with_controller(|c| c.tcp_offset());
+    assert!(offset.translation.vector.norm() < 1e-9);
+}
+
+#[test]
+fn a_protective_stop_mid_move_is_a_latched_fault_until_recovered() {
+    let sim = ursim(0.3);
+    let start = Instant::now();
+    let mut arm = UrArm::connect(driver_config(&sim), now(start)).unwrap();
+    let target = offset(&arm.pose(), 0.2, 0.0, 0.0);
+    sim.inject(Fault::ProtectiveStopMidMove(0.4));
+    arm.move_linear(now(start), &target, &LIMITS).unwrap();
+    let status = poll_until(&mut arm, start, Duration::from_secs(5), |s| {
+        s != ArmStatus::Moving
+    });
+    assert_eq!(status, ArmStatus::Fault(ArmFault::ProtectiveStop));
+    assert!(
+        arm.pose().distance(&target) > 0.05,
+        "stopped short of the target"
+    );
+    assert!(!sim.with_controller(|c| c.is_moving()));
+    assert!(matches!(
+        arm.move_linear(now(start), &target, &LIMITS),
+        Err(ArmError::Faulted(ArmFault::ProtectiveStop))
+    ));
+    // Too early: the controller refuses to unlock within its delay.
+    assert!(arm.clear_fault(now(start)).is_err());
+    std::thread::sleep(Duration::from_millis(350));
+    arm.clear_fault(now(start)).unwrap();
+    poll_until(&mut arm, start, Duration::from_millis(100), |_| false);
+    arm.move_linear(now(start), &target, &LIMITS).unwrap();
+    let status = poll_until(&mut arm, start, Duration::from_secs(5), |s| {
+        s != ArmStatus::Moving
+    });
+    assert_eq!(status, ArmStatus::Steady, "{:?}", arm.last_error());
+}
+
+#[test]
+fn a_stalled_stream_trips_the_watchdog_and_stops_the_arm() {
+    let sim = ursim(0.2);
+    let start = Instant::now();
+    let mut arm = UrArm::connect(driver_config(&sim), now(start)).unwrap();
+    let target = offset(&arm.pose(), -0.3, 0.0, 0.0);
+    arm.move_linear(now(start), &target, &LIMITS).unwrap();
+    poll_until(&mut arm, start, Duration::from_millis(200), |_| false);
+    sim.inject(Fault::StallStream(Duration::from_secs(2)));
+    let tripped = Instant::now();
+    let status = poll_until(&mut arm, start, Duration::from_secs(2), |s| {
+        s != ArmStatus::Moving
+    });
+    assert_eq!(status, ArmStatus::Fault(ArmFault::ConnectionLost));
+    let after = tripped.elapsed();
+    assert!(
+        after < Duration::from_millis(300),
+        "watchdog took {after:?}"
+    );
+    std::thread::sleep(Duration::from_millis(400));
+    assert!(
+        !sim.with_controller(|c| c.is_moving()),
+        "the arm was stopped"
+    );
+    let tcp = sim.with_controller(|c| c.tcp_pose());
+    assert!((tcp.translation.vector - target.position.coords).norm() > 0.02);
+}
+
+#[test]
+fn a_dropped_connection_faults_then_the_driver_reconnects() {
+    let sim = ursim(0.2);
+    let start = Instant::now();
+    let mut arm = UrArm::connect(driver_config(&sim), now(start)).unwrap();
+    let target = offset(&arm.pose(), 0.0, 0.15, 0.0);
+    arm.move_linear(now(start), &target, &LIMITS).unwrap();
+    poll_until(&mut arm, start, Duration::from_millis(100), |_| false);
+    sim.inject(Fault::DropConnections);
+    let status = poll_until(&mut arm, start, Duration::from_secs(2), |s| {
+        s != ArmStatus::Moving
+    });
+    assert_eq!(status, ArmStatus::Fault(ArmFault::ConnectionLost));
+    poll_until(&mut arm, start, Duration::from_secs(2), |_| false);
+    assert!(arm.is_connected(), "reconnected: {:?}", arm.last_error());
+    assert_eq!(
+        arm.status(),
+        ArmStatus::Fault(ArmFault::ConnectionLost),
+        "still latched"
+    );
+    arm.clear_fault(now(start)).unwrap();
+    let target = offset(&arm.pose(), 0.0, -0.05, 0.0);
+    arm.move_linear(now(start), &target, &LIMITS).unwrap();
+    let status = poll_until(&mut arm, start, Duration::from_secs(5), |s| {
+        s != ArmStatus::Moving
+    });
+    assert_eq!(status, ArmStatus::Steady, "{:?}", arm.last_error());
+}
+
+#[test]
+fn an_emergency_stop_stays_until_released() {
+    let sim = ursim(0.2);
+    let start = Instant::now();
+    let mut arm = UrArm::connect(driver_config(&sim), now(start)).unwrap();
+    let target = offset(&arm.pose(), 0.1, 0.0, 0.0);
+    arm.move_linear(now(start), &target, &LIMITS).unwrap();
+    poll_until(&mut arm, start, Duration::from_millis(100), |_| false);
+    sim.inject(Fault::EmergencyStop);
+    let status = poll_until(&mut arm, start, Duration::from_secs(2), |s| {
+        s != ArmStatus::Moving
+    });
+    assert_eq!(status, ArmStatus::Fault(ArmFault::EmergencyStop));
+    assert!(arm.clear_fault(now(start)).is_err());
+    sim.inject(Fault::ReleaseEmergencyStop);
+    arm.clear_fault(now(start)).unwrap();
+    poll_until(&mut arm, start, Duration::from_millis(100), |_| false);
+    arm.move_linear(now(start), &target, &LIMITS).unwrap();
+    let status = poll_until(&mut arm, start, Duration::from_secs(5), |s| {
+        s != ArmStatus::Moving
+    });
+    assert_eq!(status, ArmStatus::Steady, "{:?}", arm.last_error());
+}
+
+#[test]
+fn unreachable_and_non_finite_targets_never_move() {
+    let sim = ursim(0.2);
+    let start = Instant::now();
+    let mut arm = UrArm::connect(driver_config(&sim), now(start)).unwrap();
+    let far = offset(&arm.pose(), 3.0, 0.0, 0.0);
+    assert!(matches!(
+        arm.move_linear(now(start), &far, &LIMITS),
+        Err(ArmError::Unreachable(_))
+    ));
+    let nan = offset(&arm.pose(), f64::NAN, 0.0, 0.0);
+    assert!(matches!(
+        arm.move_linear(now(start), &nan, &LIMITS),
+        Err(ArmError::InvalidCommand(_))
+    ));
+    poll_until(&mut arm, start, Duration::from_millis(100), |_| false);
+    assert!(!sim.with_controller(|c| c.is_moving()));
+    assert_eq!(sim.with_controller(|c| c.output_int(24)), Some(0));
+}

@@ -1,0 +1,99 @@
+//! Shared by the UR tests: a `ursim` on free loopback ports, a UR10 driver connected to it,
+//! and polling with the wall clock until a condition holds.
+#![allow(dead_code)]
+
+use std::net::{IpAddr, Ipv4Addr};
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::time::{Duration, Instant};
+
+use gazegrammar::drivers::ur::arm::{UrArm, UrArmConfig};
+use gazegrammar::engine::{Arm, ArmStatus, LinearLimits, Pose};
+use gazegrammar::ursim::controller::ControllerConfig;
+use gazegrammar::ursim::{Ursim, UrsimConfig};
+
+/// Fast but gentle limits for test moves.
+pub const LIMITS: LinearLimits = LinearLimits {
+    speed_m_s: 0.5,
+    acceleration_m_s2: 2.0,
+};
+
+/// A ursim on free ports of 127.0.0.1, powered and running, unlock delay `unlock_delay_s`.
+pub fn ursim(unlock_delay_s: f64) -> Ursim {
+    Ursim::start(UrsimConfig {
+        controller: ControllerConfig {
+            start_running: true,
+            unlock_delay_s,
+            ..ControllerConfig::default()
+        },
+        ..UrsimConfig::ephemeral()
+    })
+    .expect("ursim binds free loopback ports")
+}
+
+/// A ursim whose RTDE port is 30004 (what `ur_rtde`'s receive interface always dials) on its
+/// own loopback address 127.x.y.z, so tests run in parallel; other ports free.
+pub fn ursim_on_30004() -> (Ursim, IpAddr) {
+    static NEXT: AtomicU32 = AtomicU32::new(0);
+    for _ in 0..64 {
+        let n = std::process::id() % 200 * 256 + NEXT.fetch_add(1, Ordering::SeqCst) % 256;
+        let ip = IpAddr::V4(Ipv4Addr::new(
+            127,
+            10 + (n >> 16) as u8,
+            (n >> 8) as u8,
+            (n as u8).max(2),
+        ));
+        let config = UrsimConfig {
+            bind: ip,
+            rtde_port: 30004,
+            controller: ControllerConfig::default(),
+            ..UrsimConfig::ephemeral()
+        };
+        if let Ok(ursim) = Ursim::start(config) {
+            return (ursim, ip);
+        }
+    }
+    panic!("no free loopback address for port 30004");
+}
+
+/// Driver configuration for a ursim.
+pub fn driver_config(ursim: &Ursim) -> UrArmConfig {
+    let a = ursim.addrs();
+    UrArmConfig {
+        rtde: a.rtde,
+        secondary: a.secondary,
+        dashboard: a.dashboard,
+        ..UrArmConfig::standard(a.rtde.ip())
+    }
+}
+
+/// The test's clock: seconds since `start`.
+pub fn now(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64()
+}
+
+/// Polls the arm every 2 ms until `done(status)` or `timeout`; returns the last status.
+pub fn poll_until(
+    arm: &mut UrArm,
+    start: Instant,
+    timeout: Duration,
+    done: impl Fn(ArmStatus) -> bool,
+) -> ArmStatus {
+    let deadline = Instant::now() + timeout;
+    loop {
+        let status = arm.poll(now(start)).expect("poll");
+        if done(status) || Instant::now() > deadline {
+            return status;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+}
+
+/// A pose `dx, dy, dz` metres from `pose`, same orientation.
+pub fn offset(pose: &Pose, dx: f64, dy: f64, dz: f64) -> Pose {
+    let p = pose.position;
+    pose.with_position(gazegrammar::perception::frames::Point3::new(
+        p.x() + dx,
+        p.y() + dy,
+        p.z() + dz,
+    ))
+}
