@@ -45,7 +45,10 @@ pub fn ursim_on_30004() -> (Ursim, IpAddr) {
         let config = UrsimConfig {
             bind: ip,
             rtde_port: 30004,
-            controller: ControllerConfig::default(),
+            controller: ControllerConfig {
+                unlock_delay_s: 1.0,
+                ..ControllerConfig::default()
+            },
             ..UrsimConfig::ephemeral()
         };
         if let Ok(ursim) = Ursim::start(config) {
