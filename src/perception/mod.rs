@@ -5,6 +5,7 @@
 
 pub mod frames;
 pub mod grasp;
+pub mod grasp_classifier;
 pub mod observation;
 
 pub use observation::{GazedObject, Observation, Region};
