@@ -22,10 +22,13 @@ fn reading(tension: f64, voltage: f64, force: f64) -> GloveReading {
 
 use GraspState::{ClosedEmpty as E, ClosedHolding as H, Open as O};
 
+/// A named trace of (tension N, voltage V, force N) and the state expected after each sample.
+type Case = (&'static str, Vec<(f64, f64, f64)>, Vec<GraspState>);
+
 #[test]
 fn traces_classify_as_expected() {
     // (name, trace of (tension N, voltage V, force N), expected state after each sample)
-    let cases: Vec<(&str, Vec<(f64, f64, f64)>, Vec<GraspState>)> = vec![
+    let cases: Vec<Case> = vec![
         ("stays open", vec![(0.2, 0.0, 0.0); 3], vec![O, O, O]),
         (
             "closes on a cup",
