@@ -27,7 +27,10 @@ const NAMES: [&str; 8] = [
 
 fn decode(c: &mut Criterion) {
     let names: Vec<String> = NAMES.iter().map(|s| s.to_string()).collect();
-    let types = names.iter().map(|n| lookup(n, Direction::Output).unwrap()).collect();
+    let types = names
+        .iter()
+        .map(|n| lookup(n, Direction::Output).unwrap())
+        .collect();
     let recipe = Recipe::new(1, names, types);
     let values: Vec<RtdeValue> = recipe.types().iter().map(|t| t.zero()).collect();
     let bytes = ServerPackage::Data {
