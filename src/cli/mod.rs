@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod fmt;
+mod ursim;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
 #[derive(Parser, Debug)]
@@ -19,11 +20,14 @@ pub struct Cli {
 enum Command {
     /// Print the canonical form of a grammar, or check files are in it.
     Fmt(fmt::FmtArgs),
+    /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
+    Ursim(ursim::UrsimArgs),
 }
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Fmt(args) => fmt::run(&args),
+        Command::Ursim(args) => ursim::run(args),
     }
 }
