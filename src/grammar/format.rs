@@ -20,10 +20,8 @@
 //! Layout (blank lines, comment placement) is read from the spans into the grammar's file; a
 //! tree built by hand with empty spans formats as one block without comments.
 
-use super::ast::{
-    ActionCall, Arg, EventKind, EventSpec, Grammar, Grip, Guard, GuardExpr, Holds, Item, Pattern,
-    PropertyKind, StateDecl,
-};
+use super::ast::{Grammar, Holds, Item};
+use super::print;
 
 /// The canonical text of `grammar`, ending with one newline. Idempotent:
 /// formatting the parse of the output gives the output again.
@@ -109,7 +107,7 @@ impl Widths {
             match grammar.items.get(i) {
                 Some(Item::State(s)) => {
                     widths.name = widths.name.max(s.name.name.len());
-                    widths.grip = widths.grip.max(grip_text(s).len());
+                    widths.grip = widths.grip.max(print::grip(s).len());
                 }
                 Some(Item::Kind(k)) => widths.name = widths.name.max(k.name.name.len()),
                 _ => {}
@@ -289,156 +287,23 @@ fn code(grammar: &Grammar, line: &Line, widths: &Widths) -> Option<String> {
     Some(match grammar.items.get(i)? {
         Item::State(state) => {
             let name = &state.name.name;
-            let grip = grip_text(state);
+            let grip = print::grip(state);
             let holds = match &state.holds {
                 Holds::Nothing(_) => "nothing".to_owned(),
-                Holds::Object(pattern) => pattern_text(pattern),
+                Holds::Object(pattern) => print::pattern(pattern),
             };
             format!("state {name:<name_width$} = {grip:<grip_width$} holds {holds}")
         }
         Item::Kind(decl) => {
             let name = &decl.name.name;
-            format!("kind {name:<name_width$} = {}", pattern_text(&decl.pattern))
-        }
-        Item::Initial(decl) => format!("initial {}", decl.state.name),
-        Item::Transition(t) => {
-            let mut text = format!(
-                "on {}{} from {} to {}",
-                event_text(&t.event),
-                guard_text(t.guard.as_ref()),
-                names(t.from.iter().map(|s| s.name.as_str())),
-                t.to.name
-            );
-            if !t.actions.is_empty() {
-                text.push_str(" do ");
-                text.push_str(
-                    &t.actions
-                        .iter()
-                        .map(call_text)
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                );
-            }
-            text
-        }
-        Item::Ignore(decl) => format!(
-            "ignore {}{} from {}",
-            event_text(&decl.event),
-            guard_text(decl.guard.as_ref()),
-            names(decl.from.iter().map(|s| s.name.as_str()))
-        ),
-        Item::Property(p) => match &p.kind {
-            PropertyKind::Never {
-                action,
-                at,
-                unless_holds,
-            } => {
-                let mut text = format!("property never {}", action.name);
-                if let Some(at) = at {
-                    text.push_str(" at ");
-                    text.push_str(&pattern_text(at));
-                }
-                if let Some(held) = unless_holds {
-                    text.push_str(" unless holds ");
-                    text.push_str(&pattern_text(held));
-                }
-                text
-            }
-            PropertyKind::AlwaysReaches { state } => {
-                format!("property always reaches {}", state.name)
-            }
-        },
-    })
-}
-
-fn grip_text(state: &StateDecl) -> String {
-    match state.grip {
-        Grip::Open => "grip open,".to_owned(),
-        Grip::Closed => "grip closed,".to_owned(),
-    }
-}
-
-fn names<'a>(names: impl Iterator<Item = &'a str>) -> String {
-    names.collect::<Vec<_>>().join(", ")
-}
-
-fn pattern_text(pattern: &Pattern) -> String {
-    if pattern.literals.is_empty() {
-        return "any".to_owned();
-    }
-    pattern
-        .literals
-        .iter()
-        .map(|l| format!("{}{}", if l.negated { "!" } else { "" }, l.name.name))
-        .collect::<Vec<_>>()
-        .join(" ")
-}
-
-fn event_text(event: &EventSpec) -> String {
-    match &event.kind {
-        EventKind::Intent { at } => {
             format!(
-                "intent at {}",
-                at.iter().map(pattern_text).collect::<Vec<_>>().join(", ")
+                "kind {name:<name_width$} = {}",
+                print::pattern(&decl.pattern)
             )
         }
-        EventKind::GraspLost => "grasp_lost".to_owned(),
-        EventKind::ActionFailed => "action_failed".to_owned(),
-        EventKind::Entry => "entry".to_owned(),
-    }
-}
-
-/// ` when CONDITION`, or nothing.
-fn guard_text(guard: Option<&Guard>) -> String {
-    guard.map_or_else(String::new, |g| format!(" when {}", guard_expr(&g.expr)))
-}
-
-/// A condition with parentheses only where the structure needs them: around an `or` inside
-/// an `and`, `not` or another `or`, and around an `and` inside an `and` or a `not`.
-fn guard_expr(expr: &GuardExpr) -> String {
-    let group = |e: &GuardExpr, inside_or: bool| match e {
-        GuardExpr::Any(_) => format!("({})", guard_expr(e)),
-        GuardExpr::All(_) if !inside_or => format!("({})", guard_expr(e)),
-        _ => guard_expr(e),
-    };
-    match expr {
-        GuardExpr::Class(class) => format!("class {}", class.name),
-        GuardExpr::Not(inner) => format!("not {}", group(inner, false)),
-        GuardExpr::All(parts) => parts
-            .iter()
-            .map(|p| group(p, false))
-            .collect::<Vec<_>>()
-            .join(" and "),
-        GuardExpr::Any(parts) => parts
-            .iter()
-            .map(|p| group(p, true))
-            .collect::<Vec<_>>()
-            .join(" or "),
-    }
-}
-
-fn call_text(call: &ActionCall) -> String {
-    if call.args.is_empty() {
-        return call.name.name.clone();
-    }
-    let args: Vec<String> = call
-        .args
-        .iter()
-        .map(|arg| match arg {
-            Arg::Value(value) => value.name.clone(),
-            Arg::Param { name, value, .. } => format!("{} = {}", name.name, number(*value)),
-        })
-        .collect();
-    format!("{}({})", call.name.name, args.join(", "))
-}
-
-/// The shortest decimal that reads back as `value`; scientific when that is much shorter.
-fn number(value: f64) -> String {
-    let plain = format!("{value}");
-    let scientific = format!("{value:e}");
-    if plain.len() <= scientific.len() + 4 {
-        plain
-    } else {
-        scientific
-    }
+        Item::Initial(decl) => format!("initial {}", decl.state.name),
+        Item::Transition(decl) => print::transition(decl),
+        Item::Ignore(decl) => print::ignore(decl),
+        Item::Property(decl) => print::property(decl),
+    })
 }

@@ -9,6 +9,7 @@ pub mod ast;
 pub mod diagnostic;
 mod format;
 mod parser;
+mod print;
 pub mod render;
 mod same;
 pub mod span;

@@ -1,0 +1,153 @@
+//! The canonical text of each kind of syntax node, for the formatter.
+
+use super::ast::{
+    ActionCall, Arg, EventKind, EventSpec, Grip, Guard, GuardExpr, IgnoreDecl, Pattern,
+    PropertyDecl, PropertyKind, StateDecl, TransitionDecl,
+};
+
+/// `on EVENT [when CONDITION] from S, ... to T [do ACTION, ...]`.
+pub(super) fn transition(decl: &TransitionDecl) -> String {
+    let mut text = format!(
+        "on {}{} from {} to {}",
+        event(&decl.event),
+        guard(decl.guard.as_ref()),
+        names(decl.from.iter().map(|s| s.name.as_str())),
+        decl.to.name
+    );
+    if !decl.actions.is_empty() {
+        let calls: Vec<String> = decl.actions.iter().map(call).collect();
+        text.push_str(" do ");
+        text.push_str(&calls.join(", "));
+    }
+    text
+}
+
+/// `ignore EVENT [when CONDITION] from S, ...`.
+pub(super) fn ignore(decl: &IgnoreDecl) -> String {
+    format!(
+        "ignore {}{} from {}",
+        event(&decl.event),
+        guard(decl.guard.as_ref()),
+        names(decl.from.iter().map(|s| s.name.as_str()))
+    )
+}
+
+/// `property never A [at P] [unless holds Q]` or `property always reaches S`.
+pub(super) fn property(decl: &PropertyDecl) -> String {
+    match &decl.kind {
+        PropertyKind::Never {
+            action,
+            at,
+            unless_holds,
+        } => {
+            let mut text = format!("property never {}", action.name);
+            if let Some(at) = at {
+                text.push_str(" at ");
+                text.push_str(&pattern(at));
+            }
+            if let Some(held) = unless_holds {
+                text.push_str(" unless holds ");
+                text.push_str(&pattern(held));
+            }
+            text
+        }
+        PropertyKind::AlwaysReaches { state } => format!("property always reaches {}", state.name),
+    }
+}
+
+/// `grip open,` or `grip closed,`.
+pub(super) fn grip(state: &StateDecl) -> String {
+    match state.grip {
+        Grip::Open => "grip open,".to_owned(),
+        Grip::Closed => "grip closed,".to_owned(),
+    }
+}
+
+/// `a, b, c`.
+fn names<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    names.collect::<Vec<_>>().join(", ")
+}
+
+/// `G !P`, or `any` for no literals.
+pub(super) fn pattern(pattern: &Pattern) -> String {
+    if pattern.literals.is_empty() {
+        return "any".to_owned();
+    }
+    pattern
+        .literals
+        .iter()
+        .map(|l| format!("{}{}", if l.negated { "!" } else { "" }, l.name.name))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// `intent at A, B`, `grasp_lost`, `action_failed` or `entry`.
+fn event(event: &EventSpec) -> String {
+    match &event.kind {
+        EventKind::Intent { at } => {
+            format!(
+                "intent at {}",
+                at.iter().map(pattern).collect::<Vec<_>>().join(", ")
+            )
+        }
+        EventKind::GraspLost => "grasp_lost".to_owned(),
+        EventKind::ActionFailed => "action_failed".to_owned(),
+        EventKind::Entry => "entry".to_owned(),
+    }
+}
+
+/// ` when CONDITION`, or nothing.
+fn guard(guard: Option<&Guard>) -> String {
+    guard.map_or_else(String::new, |g| format!(" when {}", guard_expr(&g.expr)))
+}
+
+/// A condition with parentheses only where the structure needs them: around an `or` inside
+/// an `and`, `not` or another `or`, and around an `and` inside an `and` or a `not`.
+fn guard_expr(expr: &GuardExpr) -> String {
+    let group = |e: &GuardExpr, inside_or: bool| match e {
+        GuardExpr::Any(_) => format!("({})", guard_expr(e)),
+        GuardExpr::All(_) if !inside_or => format!("({})", guard_expr(e)),
+        _ => guard_expr(e),
+    };
+    match expr {
+        GuardExpr::Class(class) => format!("class {}", class.name),
+        GuardExpr::Not(inner) => format!("not {}", group(inner, false)),
+        GuardExpr::All(parts) => parts
+            .iter()
+            .map(|p| group(p, false))
+            .collect::<Vec<_>>()
+            .join(" and "),
+        GuardExpr::Any(parts) => parts
+            .iter()
+            .map(|p| group(p, true))
+            .collect::<Vec<_>>()
+            .join(" or "),
+    }
+}
+
+/// `grasp`, or `pour(hold_s = 5, gaze)`.
+fn call(call: &ActionCall) -> String {
+    if call.args.is_empty() {
+        return call.name.name.clone();
+    }
+    let args: Vec<String> = call
+        .args
+        .iter()
+        .map(|arg| match arg {
+            Arg::Value(value) => value.name.clone(),
+            Arg::Param { name, value, .. } => format!("{} = {}", name.name, number(*value)),
+        })
+        .collect();
+    format!("{}({})", call.name.name, args.join(", "))
+}
+
+/// The shortest decimal that reads back as `value`; scientific when that is much shorter.
+fn number(value: f64) -> String {
+    let plain = format!("{value}");
+    let scientific = format!("{value:e}");
+    if plain.len() <= scientific.len() + 4 {
+        plain
+    } else {
+        scientific
+    }
+}
