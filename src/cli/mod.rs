@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod fmt;
 mod ursim;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
@@ -17,6 +18,8 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Print the canonical form of a grammar, or check files are in it.
+    Fmt(fmt::FmtArgs),
     /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
     Ursim(ursim::UrsimArgs),
 }
@@ -24,6 +27,7 @@ enum Command {
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
+        Command::Fmt(args) => fmt::run(&args),
         Command::Ursim(args) => ursim::run(args),
     }
 }
