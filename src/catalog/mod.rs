@@ -1,6 +1,18 @@
 //! Layer 2: the catalogue — `objects.yaml` (affordance bits, object classes) and
 //! `actions/*.yaml` (parameters, primitive steps, requires/changes on the user state).
+//!
+//! [`Catalog::load`] reads and checks both; every mistake is a [`crate::grammar::Diagnostic`]
+//! with a code from [`codes`] and a span into the YAML file.
 
+mod actions;
+pub mod codes;
+mod load;
 pub mod model;
+mod names;
+mod objects;
+mod raw;
+mod yaml;
 
+pub use actions::UNITS;
 pub use model::*;
+pub use names::KEYWORDS;

@@ -109,6 +109,34 @@ pub struct Objects {
     pub empty_hand: AffordanceSet,
 }
 
+impl Objects {
+    /// Position of the bit called `name` (its index in `bits` and in every mask).
+    pub fn bit_index(&self, name: &str) -> Option<usize> {
+        self.bits.iter().position(|b| b.name == name)
+    }
+
+    /// The class called `name`.
+    pub fn class_by_name(&self, name: &str) -> Option<ClassId> {
+        self.classes
+            .iter()
+            .position(|c| c.name == name)
+            .map(ClassId)
+    }
+
+    /// The class a detector label maps to.
+    pub fn class_by_label(&self, label: &str) -> Option<ClassId> {
+        self.classes
+            .iter()
+            .position(|c| c.labels.iter().any(|l| l == label))
+            .map(ClassId)
+    }
+
+    /// The class with this id (`None` for an id from another catalogue).
+    pub fn class(&self, id: ClassId) -> Option<&ObjectClass> {
+        self.classes.get(id.0)
+    }
+}
+
 /// A parameter of an action, with its unit and default.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Parameter {
@@ -268,4 +296,11 @@ pub struct Catalog {
     pub objects: Objects,
     /// `actions/*.yaml` by name.
     pub actions: BTreeMap<String, Action>,
+}
+
+impl Catalog {
+    /// The action called `name`.
+    pub fn action(&self, name: &str) -> Option<&Action> {
+        self.actions.get(name)
+    }
 }
