@@ -9,6 +9,7 @@ use super::model::{
     Action, AffordancePattern, Argument, Bit, Changes, HoldsChange, HoldsRequirement, Parameter,
     Requires, Step, Value,
 };
+use super::names::suggest;
 use super::objects::{bit_mask, declared_name};
 use super::raw::{
     RawAction, RawChanges, RawGrip, RawHoldsChange, RawHoldsRequirement, RawParameter, RawRequires,
@@ -16,7 +17,6 @@ use super::raw::{
 };
 use super::yaml::{Report, YamlPath};
 use crate::grammar::ast::Grip;
-use crate::grammar::diagnostic::did_you_mean;
 use crate::grammar::{Diagnostic, SourceFile};
 
 /// The units a parameter may have.
@@ -193,10 +193,15 @@ impl FieldKind {
 
     fn describe(self) -> String {
         let low = if self.open_low { "above" } else { "at least" };
+        let unit = if self.unit == "1" {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
         match (self.low.is_finite(), self.high.is_finite()) {
-            (true, true) => format!("{low} {} and at most {} {}", self.low, self.high, self.unit),
-            (true, false) => format!("{low} {} {}", self.low, self.unit),
-            _ => format!("a finite number of {}", self.unit),
+            (true, true) => format!("{low} {} and at most {}{unit}", self.low, self.high),
+            (true, false) => format!("{low} {}{unit}", self.low),
+            _ => format!("a finite number{unit}"),
         }
     }
 }
@@ -311,7 +316,7 @@ fn check_value(
                     codes::OUT_OF_DOMAIN,
                     path,
                     format!("{v} is out of range here: expected {}", kind.describe()),
-                    format!("write a value in {}", kind.unit),
+                    format!("write {}", kind.describe()),
                 );
             }
             Value::Literal(*v)
@@ -404,7 +409,7 @@ fn unknown_help<'a>(
     } else {
         format!("the action's {what} are {}", list.join(", "))
     };
-    match did_you_mean(name, declared) {
+    match suggest(name, declared) {
         Some(mean) => format!("{mean} ({listed})"),
         None => listed,
     }

@@ -23,6 +23,7 @@ impl Catalog {
         };
         let mut action_files = Vec::new();
         match action_paths(actions_dir) {
+            Ok(paths) if paths.is_empty() => diagnostics.push(no_actions(actions_dir)),
             Ok(paths) => {
                 for path in paths {
                     match SourceFile::read(&path) {
@@ -34,6 +35,12 @@ impl Catalog {
             Err(err) => diagnostics.push(unreadable(actions_dir, &err.to_string())),
         }
         match objects_file {
+            Some(file) if action_files.is_empty() => {
+                if let Err(more) = build_objects(&file) {
+                    diagnostics.extend(more);
+                }
+                Err(diagnostics)
+            }
             Some(file) => match Catalog::from_sources(file, action_files) {
                 Ok(catalog) if diagnostics.is_empty() => Ok(catalog),
                 Ok(_) => Err(diagnostics),
@@ -94,14 +101,7 @@ impl Catalog {
             }
         }
         if actions.is_empty() {
-            diagnostics.push(
-                Diagnostic::error(
-                    codes::UNREADABLE,
-                    objects.span(0, 0),
-                    "no action files: the catalogue needs at least one `actions/NAME.yaml`",
-                )
-                .with_help("add the actions the grammars use, e.g. `actions/reach.yaml`"),
-            );
+            diagnostics.push(no_actions(Path::new("actions")));
         }
         match built_objects {
             Some(objects) if diagnostics.is_empty() => Ok(Catalog {
@@ -131,9 +131,19 @@ fn unreadable(path: &Path, why: &str) -> Diagnostic {
     Diagnostic::error(
         codes::UNREADABLE,
         file.span(0, 0),
-        format!("cannot read `{}`: {why}", path.display()),
+        format!("cannot read this catalogue file or folder: {why}"),
     )
     .with_help("check the path (see `--objects` and `--actions`)")
+}
+
+fn no_actions(dir: &Path) -> Diagnostic {
+    let file = SourceFile::new(dir, "");
+    Diagnostic::error(
+        codes::UNREADABLE,
+        file.span(0, 0),
+        "no action files: the catalogue needs at least one `NAME.yaml` in this folder",
+    )
+    .with_help("add the actions the grammars use, e.g. `reach.yaml`")
 }
 
 fn build_objects(file: &SourceFile) -> Result<Objects, Vec<Diagnostic>> {

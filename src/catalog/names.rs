@@ -1,6 +1,8 @@
 //! Which names a catalogue may declare: bits, classes, actions, arguments and parameters are
 //! written in grammars, so each must be an identifier of the grammar language (DSL.md).
 
+use crate::grammar::diagnostic::did_you_mean;
+
 /// The grammar language's keywords (DSL.md), which cannot name anything.
 pub const KEYWORDS: &[&str] = &[
     "grammar",
@@ -52,6 +54,20 @@ pub fn name_problem(name: &str) -> Option<String> {
     None
 }
 
+/// `did you mean `x`?` for a declared name that `name` is probably a typo of: the same name
+/// in other letter case first, else the closest by edit similarity.
+pub fn suggest<'a>(
+    name: &str,
+    declared: impl IntoIterator<Item = &'a str> + Clone,
+) -> Option<String> {
+    declared
+        .clone()
+        .into_iter()
+        .find(|d| d.eq_ignore_ascii_case(name))
+        .map(|d| format!("did you mean `{d}`?"))
+        .or_else(|| did_you_mean(name, declared))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -65,5 +81,15 @@ mod tests {
         assert!(name_problem("dining table").is_some());
         assert!(name_problem("état").is_some());
         assert!(name_problem("holds").unwrap().contains("keyword"));
+    }
+
+    #[test]
+    fn suggestions_prefer_other_letter_case() {
+        assert_eq!(suggest("p", ["G", "P"]), Some("did you mean `P`?".into()));
+        assert_eq!(
+            suggest("lables", ["labels", "bits"]),
+            Some("did you mean `labels`?".into())
+        );
+        assert_eq!(suggest("zzz", ["labels", "bits"]), None);
     }
 }

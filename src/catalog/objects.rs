@@ -5,11 +5,10 @@ use std::collections::HashMap;
 
 use super::codes;
 use super::model::{AffordanceSet, Bit, MAX_BITS, ObjectClass, Objects, Shape};
-use super::names::name_problem;
+use super::names::{name_problem, suggest};
 use super::raw::{RawClass, RawObjects, RawShape};
 use super::yaml::{Report, YamlPath};
 use crate::grammar::SourceFile;
-use crate::grammar::diagnostic::did_you_mean;
 
 /// Checks `raw` (read from `file`) and builds the objects, or returns every mistake found.
 pub(crate) fn build(
@@ -168,7 +167,7 @@ fn unknown_bit_help(name: &str, bits: &[Bit]) -> String {
         "the bits declared in objects.yaml are {}",
         declared.join(", ")
     );
-    match did_you_mean(name, bits.iter().map(|b| b.name.as_str())) {
+    match suggest(name, bits.iter().map(|b| b.name.as_str())) {
         Some(mean) => format!("{mean} ({list})"),
         None => list,
     }

@@ -12,6 +12,7 @@ use std::fmt;
 use serde::de::{self, DeserializeOwned, DeserializeSeed, Deserializer, IgnoredAny, Visitor};
 
 use super::codes;
+use super::raw::PRIMITIVES;
 use crate::grammar::diagnostic::did_you_mean;
 use crate::grammar::{Diagnostic, SourceFile, Span};
 
@@ -59,6 +60,11 @@ impl YamlPath {
         path
     }
 
+    /// True when the last segment is a key (not an index, not the root).
+    fn ends_with_key(&self) -> bool {
+        matches!(self.segs.last(), Some(Seg::Key(..)))
+    }
+
     /// The key of the last segment instead of its value.
     pub fn the_key(mut self) -> Self {
         self.at_key = true;
@@ -78,20 +84,55 @@ pub(crate) fn parse<T: DeserializeOwned>(file: &SourceFile) -> Result<T, Vec<Dia
 
 /// The span of the node at `path` in `file` (the file's start if it cannot be found).
 pub(crate) fn span_of(file: &SourceFile, path: &YamlPath) -> Span {
+    find(file, path).unwrap_or_else(|| file.span(0, 0))
+}
+
+/// The span of the node at `path` in `file`, if there is one.
+fn find(file: &SourceFile, path: &YamlPath) -> Option<Span> {
     let found = Cell::new(false);
     let seek = Seek {
         segs: &path.segs,
         at_key: path.at_key,
         found: &found,
     };
-    let result = seek.deserialize(serde_yaml::Deserializer::from_str(file.text()));
-    match result {
-        Err(err) if found.get() => match err.location() {
-            Some(loc) => token_span(file, file.offset(loc.line(), loc.column())),
-            None => file.span(0, 0),
-        },
-        _ => file.span(0, 0),
+    let err = seek
+        .deserialize(serde_yaml::Deserializer::from_str(file.text()))
+        .err()?;
+    let loc = err.location().filter(|_| found.get())?;
+    Some(token_span(file, file.offset(loc.line(), loc.column())))
+}
+
+/// Reads serde_yaml's display of a path (`classes.cup`, `steps[0].arm.move_linear`) back
+/// into a [`YamlPath`]. Keys containing dots are only the primitives' names, rejoined here.
+fn parse_serde_path(text: &str) -> YamlPath {
+    let mut path = YamlPath::root();
+    if text == "." {
+        return path;
     }
+    let mut pieces = text.split('.').peekable();
+    while let Some(piece) = pieces.next() {
+        let (mut key, mut indices) = match piece.find('[') {
+            Some(i) => (piece[..i].to_owned(), &piece[i..]),
+            None => (piece.to_owned(), ""),
+        };
+        if let Some(next) = pieces.peek() {
+            let joined = format!("{key}.{}", next.split('[').next().unwrap_or(""));
+            if indices.is_empty() && PRIMITIVES.contains(&joined.as_str()) {
+                let next = pieces.next().unwrap_or("");
+                key = joined;
+                indices = next.find('[').map_or("", |i| &next[i..]);
+            }
+        }
+        if !key.is_empty() {
+            path = path.key(&key);
+        }
+        for index in indices.split(['[', ']']).filter(|s| !s.is_empty()) {
+            if let Ok(i) = index.parse() {
+                path = path.index(i);
+            }
+        }
+    }
+    path
 }
 
 /// The span of the YAML token starting at `start`: a quoted scalar up to its closing quote,
@@ -101,7 +142,7 @@ fn token_span(file: &SourceFile, start: usize) -> Span {
     let line = rest.split(['\n', '\r']).next().unwrap_or("");
     let len = match line.chars().next() {
         Some(q @ ('"' | '\'')) => line[1..].find(q).map_or(line.len(), |i| i + 2),
-        Some('[' | '{') => 1,
+        Some('[' | '{') => matching_bracket(line).unwrap_or(1),
         _ => line
             .find([',', ']', '}', '#'])
             .unwrap_or(line.len())
@@ -114,6 +155,24 @@ fn token_span(file: &SourceFile, start: usize) -> Span {
     };
     let token = line[..len].trim_end();
     file.span(start, start + token.len())
+}
+
+/// The length of the flow collection opening `line`, if it closes on the same line.
+fn matching_bracket(line: &str) -> Option<usize> {
+    let mut depth = 0usize;
+    for (i, c) in line.char_indices() {
+        match c {
+            '[' | '{' => depth += 1,
+            ']' | '}' => {
+                depth = depth.checked_sub(1)?;
+                if depth == 0 {
+                    return Some(i + 1);
+                }
+            }
+            _ => {}
+        }
+    }
+    None
 }
 
 fn location_span(file: &SourceFile, err: &serde_yaml::Error) -> Span {
@@ -219,11 +278,18 @@ fn schema_error(file: &SourceFile, err: &serde_yaml::Error) -> Diagnostic {
             Diagnostic::error(code, span, format!("unknown {what} `{name}`{place}")).with_help(help)
         }
         codes::MISSING_FIELD => {
+            // Point at the key that owns the incomplete mapping, when there is one.
+            let owner = path.map(parse_serde_path).filter(|p| p.ends_with_key());
+            let span = owner.and_then(|p| find(file, &p.the_key())).unwrap_or(span);
             Diagnostic::error(code, span, format!("missing field `{name}`{place}")).with_help(
                 format!("add `{name}:` here (see the catalogue reference in README.md)"),
             )
         }
         codes::DUPLICATE_FIELD => {
+            // Point at the second occurrence of the field.
+            let mapping = path.map_or_else(YamlPath::root, parse_serde_path);
+            let second = mapping.key_nth(name, 1).the_key();
+            let span = find(file, &second).unwrap_or(span);
             Diagnostic::error(code, span, format!("field `{name}` is given twice{place}"))
                 .with_help("keep one of them")
         }
@@ -448,6 +514,25 @@ mod tests {
         assert_eq!(at(text, root.key_nth("a", 1)), (5, 4, "again".into()));
         // A path that does not exist falls back to the start of the file.
         assert_eq!(at(text, root.key("zz")), (1, 1, "".into()));
+    }
+
+    #[test]
+    fn reads_serde_paths() {
+        let root = YamlPath::root();
+        assert_eq!(parse_serde_path("."), root);
+        assert_eq!(
+            parse_serde_path("classes.cup"),
+            root.key("classes").key("cup")
+        );
+        assert_eq!(
+            parse_serde_path("steps[0].arm.move_relative.offset_m[2]"),
+            root.key("steps")
+                .index(0)
+                .key("arm.move_relative")
+                .key("offset_m")
+                .index(2)
+        );
+        assert_eq!(parse_serde_path("wait"), root.key("wait"));
     }
 
     #[test]

@@ -1,0 +1,4 @@
+summary: Does nothing at all.
+steps: []
+requires: {}
+changes: {}
