@@ -60,7 +60,10 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for Ordered<T> {
 
 /// `objects.yaml`.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the objects file: a mapping with `bits`, `empty_hand` and `classes`"
+)]
 pub(crate) struct RawObjects {
     /// Bit name -> one-line meaning, in code order.
     pub bits: Ordered<String>,
@@ -72,7 +75,10 @@ pub(crate) struct RawObjects {
 
 /// One object class.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a class: a mapping with `bits`, `labels`, `shape` and `mass_kg`"
+)]
 pub(crate) struct RawClass {
     /// Names of the bits that are set.
     pub bits: Vec<String>,
@@ -94,7 +100,10 @@ pub(crate) enum RawShape {
 
 /// `cylinder:` sizes.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "cylinder sizes: `{ radius_m: R, height_m: H }`"
+)]
 pub(crate) struct CylinderSize {
     pub radius_m: f64,
     pub height_m: f64,
@@ -102,14 +111,14 @@ pub(crate) struct CylinderSize {
 
 /// `sphere:` sizes.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "sphere sizes: `{ radius_m: R }`")]
 pub(crate) struct SphereSize {
     pub radius_m: f64,
 }
 
 /// `box:` sizes.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "box sizes: `{ size_m: [X, Y, Z] }`")]
 pub(crate) struct BoxSize {
     pub size_m: [f64; 3],
 }
@@ -174,7 +183,10 @@ fn only_one_key<'de, A: MapAccess<'de>>(
 
 /// One action file.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "an action: a mapping with `summary`, `arguments`, `parameters`, `steps`, `requires` and `changes`"
+)]
 pub(crate) struct RawAction {
     /// One line.
     pub summary: String,
@@ -194,7 +206,10 @@ pub(crate) struct RawAction {
 
 /// One parameter. `unit` is optional here so that a missing unit gets its own diagnostic.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a parameter: a mapping with `unit`, `default`, `min`, `max` and `doc`"
+)]
 pub(crate) struct RawParameter {
     pub unit: Option<String>,
     pub default: f64,
@@ -289,7 +304,10 @@ impl RawStep {
 
 /// `arm.move_linear` fields.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "`arm.move_linear` fields: `{ target: ARG, lift_m: V, speed_m_s: V }`"
+)]
 pub(crate) struct MoveLinear {
     pub target: String,
     pub lift_m: RawValue,
@@ -298,7 +316,10 @@ pub(crate) struct MoveLinear {
 
 /// `arm.move_relative` fields.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "`arm.move_relative` fields: `{ offset_m: [X, Y, Z], speed_m_s: V }`"
+)]
 pub(crate) struct MoveRelative {
     pub offset_m: [RawValue; 3],
     pub speed_m_s: RawValue,
@@ -306,7 +327,10 @@ pub(crate) struct MoveRelative {
 
 /// `arm.rotate_tool` fields.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "`arm.rotate_tool` fields: `{ axis: [X, Y, Z], angle_rad: V, speed_rad_s: V }`"
+)]
 pub(crate) struct RotateTool {
     pub axis: [f64; 3],
     pub angle_rad: RawValue,
@@ -315,14 +339,17 @@ pub(crate) struct RotateTool {
 
 /// `glove.close` fields.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "`glove.close` fields: `{ force: V }`"
+)]
 pub(crate) struct GloveClose {
     pub force: RawValue,
 }
 
 /// `wait` fields.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "`wait` fields: `{ duration_s: V }`")]
 pub(crate) struct Wait {
     pub duration_s: RawValue,
 }
@@ -382,7 +409,10 @@ pub(crate) enum RawGrip {
 
 /// `requires:`.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "`requires`: a mapping with `grip` and/or `holds`"
+)]
 pub(crate) struct RawRequires {
     #[serde(default)]
     pub grip: Option<RawGrip>,
@@ -400,7 +430,10 @@ pub(crate) enum RawHoldsRequirement {
 
 /// Bits that must be set (`has`) and clear (`lacks`).
 #[derive(Debug, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a pattern: `{ has: [BITS], lacks: [BITS] }`"
+)]
 pub(crate) struct RawPattern {
     #[serde(default)]
     pub has: Vec<String>,
@@ -434,7 +467,10 @@ impl<'de> Deserialize<'de> for RawHoldsRequirement {
 
 /// `changes:`.
 #[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "`changes`: a mapping with `grip` and/or `holds`"
+)]
 pub(crate) struct RawChanges {
     #[serde(default)]
     pub grip: Option<RawGrip>,

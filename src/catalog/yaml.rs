@@ -182,9 +182,13 @@ fn location_span(file: &SourceFile, err: &serde_yaml::Error) -> Span {
     }
 }
 
-/// The error text without serde_yaml's ` at line L column C` suffix.
+/// The error text without serde_yaml's ` at line L column C` suffix, in the words of the
+/// file format rather than of Rust (the schema's structs are renamed to what they look like).
 fn bare_text(err: &serde_yaml::Error) -> String {
-    let text = err.to_string();
+    let text = err
+        .to_string()
+        .replace("expected struct ", "expected ")
+        .replace("expected f64", "expected a number");
     if let Some(loc) = err.location() {
         let suffix = format!(" at line {} column {}", loc.line(), loc.column());
         if let Some(i) = text.find(&suffix) {
@@ -197,13 +201,23 @@ fn bare_text(err: &serde_yaml::Error) -> String {
 }
 
 fn syntax_error(file: &SourceFile, err: &serde_yaml::Error) -> Diagnostic {
+    let text = bare_text(err);
+    let help = if text.contains("tag") {
+        TAG_HELP
+    } else {
+        "fix the YAML syntax (indentation, `key: value`, closing brackets and quotes)"
+    };
     Diagnostic::error(
         codes::YAML_SYNTAX,
         location_span(file, err),
-        format!("YAML syntax error: {}", bare_text(err)),
+        format!("YAML syntax error: {text}"),
     )
-    .with_help("fix the YAML syntax (indentation, `key: value`, closing brackets and quotes)")
+    .with_help(help)
 }
+
+/// `!` starts a YAML tag, which catalogue files never use; the usual cause is `!P`.
+const TAG_HELP: &str = "`!` starts a YAML tag, which catalogue files do not use: list cleared \
+    bits under `lacks` (`holds: { has: [G], lacks: [P] }`), or quote the text";
 
 /// The standard serde messages, the code each gets, and where the offending name is.
 const SERDE_MESSAGES: &[(&str, &str)] = &[
@@ -292,6 +306,9 @@ fn schema_error(file: &SourceFile, err: &serde_yaml::Error) -> Diagnostic {
             let span = find(file, &second).unwrap_or(span);
             Diagnostic::error(code, span, format!("field `{name}` is given twice{place}"))
                 .with_help("keep one of them")
+        }
+        _ if message.starts_with("invalid type: enum") => {
+            Diagnostic::error(code, span, format!("{message}{place}")).with_help(TAG_HELP)
         }
         _ => Diagnostic::error(code, span, format!("{message}{place}"))
             .with_help("see the catalogue reference in README.md for what belongs here"),
