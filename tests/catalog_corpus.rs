@@ -1,77 +1,70 @@
-//! The corpus of broken catalogues in `tests/catalog/`: one folder per case, with the files it
-//! breaks (`objects.yaml` and/or `actions/`; whatever it lacks comes from the repository) and
-//! `expected.txt`, the diagnostics the loader must give, one `file:line:column: code message`
-//! line each with its help below. `BLESS=1 cargo test --test catalog_corpus` rewrites them.
+//! Tests as data: the corpus of broken catalogues in `tests/catalog/`. One folder per case,
+//! with the files it breaks (`objects.yaml` and/or `actions/`; whatever it lacks comes from
+//! the repository) and `expected.human`, the diagnostics the loader must give as the human
+//! renderer prints them (code, message, `file:line:column`, snippet, help).
+//!
+//! A new case is a new folder. `GAZEGRAMMAR_BLESS=1 cargo test --test catalog_corpus` writes
+//! the expected files from the current output (review the diff before committing).
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use gazegrammar::catalog::Catalog;
-use gazegrammar::grammar::Diagnostic;
+use gazegrammar::grammar::render;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The case folders, sorted, relative to the package root (the tests' working directory), so
+/// that renderings name files as a user in the repository would see them.
 fn cases() -> Vec<PathBuf> {
+    assert_eq!(
+        std::env::current_dir().expect("working directory"),
+        root(),
+        "cargo runs tests from the package root"
+    );
     let mut cases: Vec<PathBuf> = std::fs::read_dir(root().join("tests/catalog"))
         .expect("tests/catalog")
         .map(|e| e.expect("entry").path())
         .filter(|p| p.is_dir())
+        .map(|p| Path::new("tests/catalog").join(p.file_name().expect("a name")))
         .collect();
     cases.sort();
+    assert!(!cases.is_empty(), "the catalogue corpus is missing");
     cases
-}
-
-/// The diagnostics as plain lines: location, code, message, help.
-fn describe(diagnostics: &[Diagnostic]) -> String {
-    let mut out = String::new();
-    for d in diagnostics {
-        let (line, column) = d.span.start_line_col();
-        let path = d.span.file.path();
-        let path = path.strip_prefix(root()).unwrap_or(path);
-        writeln!(
-            out,
-            "{}:{line}:{column}: {}[{}]: {}",
-            path.display(),
-            d.severity.as_str(),
-            d.code,
-            d.message
-        )
-        .unwrap();
-        if !d.span.text().is_empty() {
-            writeln!(out, "  at: {}", d.span.text()).unwrap();
-        }
-        if let Some(help) = &d.help {
-            writeln!(out, "  help: {help}").unwrap();
-        }
-    }
-    out
 }
 
 fn run(case: &Path) -> String {
     let pick = |name: &str| {
         let own = case.join(name);
-        if own.exists() { own } else { root().join(name) }
+        if own.exists() {
+            own
+        } else {
+            PathBuf::from(name)
+        }
     };
     match Catalog::load(&pick("objects.yaml"), &pick("actions")) {
         Ok(_) => "loads without errors\n".to_owned(),
         Err(diagnostics) => {
             assert!(!diagnostics.is_empty(), "an error without diagnostics");
-            describe(&diagnostics)
+            diagnostics
+                .iter()
+                .map(render::human)
+                .collect::<Vec<_>>()
+                .join("\n")
         }
     }
 }
 
 #[test]
 fn every_case_gives_its_expected_diagnostics() {
-    let bless = std::env::var_os("BLESS").is_some();
+    let bless = std::env::var_os("GAZEGRAMMAR_BLESS").is_some_and(|v| v == "1");
     let mut failures = Vec::new();
     for case in cases() {
         let actual = run(&case);
-        let expected_path = case.join("expected.txt");
+        let expected_path = case.join("expected.human");
         if bless {
-            std::fs::write(&expected_path, &actual).expect("write expected.txt");
+            std::fs::write(&expected_path, &actual).expect("write expected.human");
             continue;
         }
         let expected = std::fs::read_to_string(&expected_path).unwrap_or_default();
@@ -89,11 +82,11 @@ fn every_case_gives_its_expected_diagnostics() {
 fn every_catalogue_code_has_a_case() {
     let all: String = cases()
         .iter()
-        .map(|c| std::fs::read_to_string(c.join("expected.txt")).unwrap_or_default())
+        .map(|c| std::fs::read_to_string(c.join("expected.human")).unwrap_or_default())
         .collect();
     let missing: Vec<String> = (10..=29)
         .map(|n| format!("E0{n}"))
-        .filter(|code| !all.contains(&format!("[{code}]")))
+        .filter(|code| !all.contains(&format!("error[{code}]")))
         .collect();
     assert!(missing.is_empty(), "codes without a case: {missing:?}");
 }

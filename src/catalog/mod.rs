@@ -15,4 +15,3 @@ mod yaml;
 
 pub use actions::UNITS;
 pub use model::*;
-pub use names::KEYWORDS;

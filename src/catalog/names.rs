@@ -2,40 +2,7 @@
 //! written in grammars, so each must be an identifier of the grammar language (DSL.md).
 
 use crate::grammar::diagnostic::did_you_mean;
-
-/// The grammar language's keywords (DSL.md), which cannot name anything.
-pub const KEYWORDS: &[&str] = &[
-    "grammar",
-    "state",
-    "initial",
-    "kind",
-    "on",
-    "ignore",
-    "from",
-    "to",
-    "do",
-    "when",
-    "property",
-    "never",
-    "always",
-    "reaches",
-    "unless",
-    "holds",
-    "at",
-    "intent",
-    "grasp_lost",
-    "action_failed",
-    "entry",
-    "grip",
-    "open",
-    "closed",
-    "nothing",
-    "any",
-    "not",
-    "and",
-    "or",
-    "class",
-];
+use crate::grammar::is_keyword;
 
 /// Why `name` cannot be declared, or `None` if it can.
 pub fn name_problem(name: &str) -> Option<String> {
@@ -48,7 +15,7 @@ pub fn name_problem(name: &str) -> Option<String> {
             "`{name}` is not a name: use letters, digits and `_`, starting with a letter or `_`"
         ));
     }
-    if KEYWORDS.contains(&name) {
+    if is_keyword(name) {
         return Some(format!("`{name}` is a keyword of the grammar language"));
     }
     None
