@@ -47,6 +47,8 @@ pub struct Kind {
     pub pattern: AffordancePattern,
     /// The declaration.
     pub span: Span,
+    /// Where the grammar names it (intent targets, held patterns); empty for an unused kind.
+    pub references: Vec<Span>,
 }
 
 /// An object class the verifier and the engine know: its name and bits.
