@@ -3,6 +3,7 @@
 
 pub mod codes;
 pub mod compile;
+pub mod generate;
 pub mod model;
 mod semantics;
 pub mod verify;
