@@ -95,6 +95,9 @@ fn parameters(raw: &RawAction, report: &mut Report) -> BTreeMap<String, Paramete
                 format!("`{}` is both an argument and a parameter", entry.name),
                 "rename one of them",
             );
+            report.primary("a parameter");
+            let argument = YamlPath::root().key("arguments").key(&entry.name);
+            report.also(&argument.the_key(), "an argument");
         }
         let p = &entry.value;
         check_parameter(&entry.name, p, &path, report);
@@ -116,24 +119,30 @@ fn parameters(raw: &RawAction, report: &mut Report) -> BTreeMap<String, Paramete
 
 fn check_parameter(name: &str, p: &RawParameter, path: &YamlPath, report: &mut Report) {
     match p.unit.as_deref() {
-        None => report.error(
-            codes::BAD_UNIT,
-            &path.clone().the_key(),
-            format!("parameter `{name}` has no unit"),
-            format!(
-                "add `unit:` with one of {} (`1` for a plain number)",
-                quoted(UNITS)
-            ),
-        ),
-        Some(unit) if !UNITS.contains(&unit) => report.error(
-            codes::BAD_UNIT,
-            &path.key("unit"),
-            format!("unknown unit `{unit}` for parameter `{name}`"),
-            format!(
-                "use one of {} (SI units; `1` for a plain number)",
-                quoted(UNITS)
-            ),
-        ),
+        None => {
+            report.error(
+                codes::BAD_UNIT,
+                &path.clone().the_key(),
+                format!("parameter `{name}` has no unit"),
+                format!(
+                    "add `unit:` with one of {} (`1` for a plain number)",
+                    quoted(UNITS)
+                ),
+            );
+            report.primary("no `unit:`");
+        }
+        Some(unit) if !UNITS.contains(&unit) => {
+            report.error(
+                codes::BAD_UNIT,
+                &path.key("unit"),
+                format!("unknown unit `{unit}` for parameter `{name}`"),
+                format!(
+                    "use one of {} (SI units; `1` for a plain number)",
+                    quoted(UNITS)
+                ),
+            );
+            report.primary("not a unit of the catalogue");
+        }
         Some(_) => {}
     }
     for (field, value) in [("default", p.default), ("min", p.min), ("max", p.max)] {
@@ -156,6 +165,8 @@ fn check_parameter(name: &str, p: &RawParameter, path: &YamlPath, report: &mut R
             ),
             "swap them",
         );
+        report.primary("above `max`");
+        report.also(&path.key("max"), "`max`");
     } else if !(p.min <= p.default && p.default <= p.max) {
         report.error(
             codes::DEFAULT_OUT_OF_RANGE,
@@ -166,6 +177,7 @@ fn check_parameter(name: &str, p: &RawParameter, path: &YamlPath, report: &mut R
             ),
             "change the default or widen `min`/`max`",
         );
+        report.primary(format!("not in [{}, {}]", p.min, p.max));
     }
 }
 
@@ -283,6 +295,7 @@ fn check_step(step: &RawStep, path: &YamlPath, raw: &RawAction, report: &mut Rep
                     "the rotation axis must be a non-zero vector",
                     "give the axis in the tool frame, e.g. `[1, 0, 0]`",
                 );
+                report.primary("a zero vector");
             }
             Step::ArmRotateTool {
                 axis: r.axis,
@@ -318,56 +331,74 @@ fn check_value(
                     format!("{v} is out of range here: expected {}", kind.describe()),
                     format!("write {}", kind.describe()),
                 );
+                report.primary("out of range");
             }
             Value::Literal(*v)
         }
         RawValue::Param(name) => {
             match raw.parameters.0.iter().find(|e| &e.name == name) {
-                None => report.error(
-                    codes::UNKNOWN_PARAMETER,
-                    path,
-                    format!("unknown parameter `{name}`"),
-                    unknown_help(
-                        name,
-                        raw.parameters.0.iter().map(|e| e.name.as_str()),
-                        "parameters",
-                        if raw.arguments.0.iter().any(|a| &a.name == name) {
-                            Some(format!("`{name}` is an argument, and only a parameter or a number can go here"))
-                        } else {
-                            None
-                        },
-                    ),
-                ),
-                Some(param) => {
-                    let p = &param.value;
-                    let unit = p.unit.as_deref().unwrap_or("");
-                    if !unit.is_empty() && unit != kind.unit {
-                        report.error(
-                            codes::BAD_UNIT,
-                            path,
-                            format!(
-                                "parameter `{name}` is in `{unit}`, but this field takes `{}`",
-                                kind.unit
-                            ),
-                            format!("give `{name}` the unit `{}` or use another parameter", kind.unit),
-                        );
-                    } else if !(kind.accepts(p.min) && kind.accepts(p.max)) {
-                        report.error(
-                            codes::OUT_OF_DOMAIN,
-                            path,
-                            format!(
-                                "parameter `{name}` may be set to [{}, {}], but this field takes {}",
-                                p.min,
-                                p.max,
-                                kind.describe()
-                            ),
-                            format!("narrow `min`/`max` of `{name}`"),
-                        );
-                    }
-                }
+                None => unknown_parameter(name, path, raw, report),
+                Some(param) => check_parameter_use(name, &param.value, kind, path, report),
             }
             Value::Param(name.clone())
         }
+    }
+}
+
+fn unknown_parameter(name: &str, path: &YamlPath, raw: &RawAction, report: &mut Report) {
+    let note = raw
+        .arguments
+        .0
+        .iter()
+        .any(|a| a.name == name)
+        .then(|| format!("`{name}` is an argument; only a parameter or a number can go here"));
+    let declared = raw.parameters.0.iter().map(|e| e.name.as_str());
+    report.error(
+        codes::UNKNOWN_PARAMETER,
+        path,
+        format!("unknown parameter `{name}`"),
+        unknown_help(name, declared, "parameters", note),
+    );
+    report.primary("not a parameter of this action");
+}
+
+fn check_parameter_use(
+    name: &str,
+    p: &RawParameter,
+    kind: FieldKind,
+    path: &YamlPath,
+    report: &mut Report,
+) {
+    let unit = p.unit.as_deref().unwrap_or("");
+    if !unit.is_empty() && unit != kind.unit {
+        report.error(
+            codes::BAD_UNIT,
+            path,
+            format!(
+                "parameter `{name}` is in `{unit}`, but this field takes `{}`",
+                kind.unit
+            ),
+            format!(
+                "give `{name}` the unit `{}` or use another parameter",
+                kind.unit
+            ),
+        );
+        report.primary(format!("takes `{}`", kind.unit));
+        let declared = YamlPath::root().key("parameters").key(name).key("unit");
+        report.also(&declared, format!("`{name}` is declared in `{unit}` here"));
+    } else if !(kind.accepts(p.min) && kind.accepts(p.max)) {
+        report.error(
+            codes::OUT_OF_DOMAIN,
+            path,
+            format!(
+                "parameter `{name}` may be set to [{}, {}], but this field takes {}",
+                p.min,
+                p.max,
+                kind.describe()
+            ),
+            format!("narrow `min`/`max` of `{name}`"),
+        );
+        report.primary(format!("takes {}", kind.describe()));
     }
 }
 
@@ -392,6 +423,7 @@ fn check_argument(name: &str, path: &YamlPath, raw: &RawAction, report: &mut Rep
             note,
         ),
     );
+    report.primary("not an argument of this action");
 }
 
 fn unknown_help<'a>(

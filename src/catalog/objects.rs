@@ -19,7 +19,7 @@ pub(crate) fn build(
     let root = YamlPath::root();
     let bits = build_bits(&raw, &mut report);
     let empty_hand = empty_hand(&raw.empty_hand, &bits, &mut report);
-    let mut labels: HashMap<&str, &str> = HashMap::new();
+    let mut labels = HashMap::new();
     let mut classes = Vec::new();
     for entry in &raw.classes.0 {
         let path = root.key("classes").key_nth(&entry.name, entry.nth);
@@ -70,6 +70,7 @@ pub(crate) fn declared_name(
             format!("invalid {what} name: {problem}"),
             format!("rename the {what}; grammars write its name as a word"),
         );
+        report.primary("not a usable name");
     }
     if nth > 0 {
         report.error(
@@ -78,7 +79,14 @@ pub(crate) fn declared_name(
             format!("{what} `{name}` is declared twice"),
             format!("remove or rename one of the two `{name}` entries"),
         );
+        report.primary("declared again here");
+        report.also(&first_of(path), "first declared here");
     }
+}
+
+/// The same path with its last key's first occurrence (for "first declared here").
+fn first_of(path: &YamlPath) -> YamlPath {
+    path.clone().first_occurrence().the_key()
 }
 
 fn build_bits(raw: &RawObjects, report: &mut Report) -> Vec<Bit> {
@@ -97,6 +105,7 @@ fn build_bits(raw: &RawObjects, report: &mut Report) -> Vec<Bit> {
                 ),
                 "merge or remove bits; a state's code needs one character per bit",
             );
+            report.primary(format!("bit number {}", MAX_BITS + 1));
         }
         bits.push(Bit {
             name: entry.name.clone(),
@@ -122,6 +131,10 @@ fn empty_hand(code: &str, bits: &[Bit], report: &mut Report) -> AffordanceSet {
             ),
             "write it quoted, e.g. `empty_hand: \"01\"` for the paper's two bits",
         );
+        report.primary(format!(
+            "expected {} characters, each `0` or `1`",
+            bits.len()
+        ));
         return AffordanceSet::default();
     }
     let mask = code
@@ -143,19 +156,25 @@ pub(crate) fn bit_mask(
     for (i, name) in names.iter().enumerate() {
         let at = path.index(i);
         match bits.iter().position(|b| &b.name == name) {
-            Some(bit) if mask & (1 << bit) != 0 => report.error(
-                codes::DUPLICATE_NAME,
-                &at,
-                format!("bit `{name}` is listed twice"),
-                "list each bit once",
-            ),
+            Some(bit) if mask & (1 << bit) != 0 => {
+                report.error(
+                    codes::DUPLICATE_NAME,
+                    &at,
+                    format!("bit `{name}` is listed twice"),
+                    "list each bit once",
+                );
+                report.primary("listed again here");
+            }
             Some(bit) => mask |= 1 << bit,
-            None => report.error(
-                codes::UNKNOWN_BIT,
-                &at,
-                format!("unknown bit `{name}`"),
-                unknown_bit_help(name, bits),
-            ),
+            None => {
+                report.error(
+                    codes::UNKNOWN_BIT,
+                    &at,
+                    format!("unknown bit `{name}`"),
+                    unknown_bit_help(name, bits),
+                );
+                report.primary("not a bit of objects.yaml");
+            }
         }
     }
     mask
@@ -177,7 +196,7 @@ fn check_labels<'r>(
     class: &'r str,
     raw: &'r RawClass,
     path: &YamlPath,
-    seen: &mut HashMap<&'r str, &'r str>,
+    seen: &mut HashMap<&'r str, (&'r str, YamlPath)>,
     report: &mut Report,
 ) {
     for (i, label) in raw.labels.iter().enumerate() {
@@ -191,7 +210,7 @@ fn check_labels<'r>(
             );
             continue;
         }
-        if let Some(first) = seen.insert(label, class) {
+        if let Some((first, first_at)) = seen.get(label.as_str()).cloned() {
             let message = if first == class {
                 format!("label `{label}` is listed twice for class `{class}`")
             } else {
@@ -203,6 +222,10 @@ fn check_labels<'r>(
                 message,
                 "a detector label must map to exactly one class; remove one of them",
             );
+            report.primary("mapped again here");
+            report.also(&first_at, "first mapped here");
+        } else {
+            seen.insert(label, (class, at));
         }
     }
 }
@@ -248,5 +271,6 @@ fn positive(report: &mut Report, value: f64, what: &str, unit: &str, path: &Yaml
             format!("a {what} must be a positive number of {unit}, not {value}"),
             format!("write the {what} in {unit}, greater than 0"),
         );
+        report.primary("must be above 0");
     }
 }

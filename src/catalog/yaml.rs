@@ -14,7 +14,7 @@ use serde::de::{self, DeserializeOwned, DeserializeSeed, Deserializer, IgnoredAn
 use super::codes;
 use super::raw::PRIMITIVES;
 use crate::grammar::diagnostic::did_you_mean;
-use crate::grammar::{Diagnostic, SourceFile, Span};
+use crate::grammar::{Diagnostic, Label, SourceFile, Span};
 
 /// One step of a path into a YAML document.
 #[derive(Clone, Debug, PartialEq)]
@@ -63,6 +63,14 @@ impl YamlPath {
     /// True when the last segment is a key (not an index, not the root).
     fn ends_with_key(&self) -> bool {
         matches!(self.segs.last(), Some(Seg::Key(..)))
+    }
+
+    /// The same path with its last key's first occurrence.
+    pub fn first_occurrence(mut self) -> Self {
+        if let Some(Seg::Key(_, nth)) = self.segs.last_mut() {
+            *nth = 0;
+        }
+        self
     }
 
     /// The key of the last segment instead of its value.
@@ -346,6 +354,24 @@ impl<'f> Report<'f> {
     ) {
         let diagnostic = Diagnostic::error(code, self.span(path), message).with_help(help);
         self.diagnostics.push(diagnostic);
+    }
+
+    /// Sets the text under the primary location of the last error.
+    pub fn primary(&mut self, text: impl Into<String>) {
+        if let Some(last) = self.diagnostics.last_mut() {
+            last.primary_label = Some(text.into());
+        }
+    }
+
+    /// Adds a secondary location to the last error.
+    pub fn also(&mut self, path: &YamlPath, text: impl Into<String>) {
+        let span = self.span(path);
+        if let Some(last) = self.diagnostics.last_mut() {
+            last.labels.push(Label {
+                span,
+                message: text.into(),
+            });
+        }
     }
 
     /// True when nothing was found.
