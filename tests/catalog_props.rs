@@ -150,3 +150,39 @@ fn unmutated_files_load() {
     let objects = SourceFile::new("objects.yaml", real_objects());
     assert!(Catalog::from_sources(objects, real_actions()).is_ok());
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// A bit name typed wrongly in any class is reported exactly there: its line, its column,
+    /// its text.
+    #[test]
+    fn an_unknown_bit_is_located_exactly(class in any::<usize>(), name in "Z[a-z]{0,6}") {
+        let text = real_objects();
+        let lines: Vec<&str> = text.lines().collect();
+        let bit_lines: Vec<usize> = (0..lines.len())
+            .filter(|&i| lines[i].trim_start().starts_with("bits: ["))
+            .collect();
+        let line = bit_lines[class % bit_lines.len()];
+        let column = lines[line].find('[').unwrap() + 2;
+        let edited: String = lines
+            .iter()
+            .enumerate()
+            .map(|(i, l)| {
+                if i == line {
+                    let sep = if l.ends_with("[]") { "" } else { ", " };
+                    format!("{}{name}{sep}{}\n", &l[..column - 1], &l[column - 1..])
+                } else {
+                    format!("{l}\n")
+                }
+            })
+            .collect();
+        let objects = SourceFile::new("objects.yaml", edited);
+        let diagnostics = Catalog::from_sources(objects, real_actions()).unwrap_err();
+        prop_assert_eq!(diagnostics.len(), 1);
+        let d = &diagnostics[0];
+        prop_assert_eq!(d.code, "E016");
+        prop_assert_eq!(d.span.start_line_col(), (line + 1, column));
+        prop_assert_eq!(d.span.text(), name.as_str());
+    }
+}
