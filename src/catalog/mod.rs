@@ -6,11 +6,15 @@
 
 mod actions;
 pub mod codes;
+mod effects;
 mod load;
+mod locate;
 pub mod model;
 mod names;
 mod objects;
 mod raw;
+mod report;
+mod steps;
 mod yaml;
 
 pub use actions::UNITS;

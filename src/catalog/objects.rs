@@ -4,10 +4,11 @@
 use std::collections::HashMap;
 
 use super::codes;
+use super::locate::YamlPath;
 use super::model::{AffordanceSet, Bit, MAX_BITS, ObjectClass, Objects, Shape};
 use super::names::{name_problem, suggest};
 use super::raw::{RawClass, RawObjects, RawShape};
-use super::yaml::{Report, YamlPath};
+use super::report::Report;
 use crate::grammar::SourceFile;
 
 /// Checks `raw` (read from `file`) and builds the objects, or returns every mistake found.
