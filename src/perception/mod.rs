@@ -4,6 +4,8 @@
 //! types from `catalog` (class ids, affordance sets); never `grammar` or `machine`.
 
 pub mod frames;
+pub mod grasp;
+pub mod grasp_classifier;
 pub mod observation;
 
 pub use observation::{GazedObject, Observation, Region};
