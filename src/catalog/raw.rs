@@ -414,9 +414,7 @@ pub(crate) enum RawGrip {
     expecting = "`requires`: a mapping with `grip` and/or `holds`"
 )]
 pub(crate) struct RawRequires {
-    #[serde(default)]
     pub grip: Option<RawGrip>,
-    #[serde(default)]
     pub holds: Option<RawHoldsRequirement>,
 }
 
@@ -429,7 +427,7 @@ pub(crate) enum RawHoldsRequirement {
 }
 
 /// Bits that must be set (`has`) and clear (`lacks`).
-#[derive(Debug, Deserialize, Default)]
+#[derive(Debug, Deserialize)]
 #[serde(
     deny_unknown_fields,
     expecting = "a pattern: `{ has: [BITS], lacks: [BITS] }`"
@@ -472,9 +470,7 @@ impl<'de> Deserialize<'de> for RawHoldsRequirement {
     expecting = "`changes`: a mapping with `grip` and/or `holds`"
 )]
 pub(crate) struct RawChanges {
-    #[serde(default)]
     pub grip: Option<RawGrip>,
-    #[serde(default)]
     pub holds: Option<RawHoldsChange>,
 }
 
