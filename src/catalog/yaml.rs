@@ -46,17 +46,48 @@ fn bare_text(err: &serde_yaml::Error) -> String {
 
 fn syntax_error(file: &SourceFile, err: &serde_yaml::Error) -> Diagnostic {
     let text = bare_text(err);
+    let line = err.location().map_or("", |loc| file.line_text(loc.line()));
     let help = if text.contains("tag") {
         TAG_HELP
+    } else if line.trim_start_matches(' ').starts_with('\t') {
+        "YAML indents with spaces, not tabs: replace the tab at the start of this line"
     } else {
         "fix the YAML syntax (indentation, `key: value`, closing brackets and quotes)"
     };
-    Diagnostic::error(
+    // libyaml says what it was reading and where that began: show it as a second label.
+    let (problem, context) = split_context(&text);
+    let diagnostic = Diagnostic::error(
         codes::YAML_SYNTAX,
         location_span(file, err),
-        format!("YAML syntax error: {text}"),
+        format!("YAML syntax error: {problem}"),
     )
-    .with_help(help)
+    .with_help(help);
+    match context {
+        Some((what, line, column)) => {
+            let start = token_span(file, file.offset(line, column));
+            diagnostic.with_label(start, format!("{what} that starts here"))
+        }
+        None => diagnostic,
+    }
+}
+
+/// Splits libyaml's `PROBLEM, while parsing WHAT at line L column C` into the problem and
+/// (`while parsing WHAT`, L, C).
+fn split_context(text: &str) -> (&str, Option<(&str, usize, usize)>) {
+    let Some(i) = text.find(", while ") else {
+        return (text, None);
+    };
+    let (problem, rest) = (&text[..i], &text[i + 2..]);
+    let Some(j) = rest.rfind(" at line ") else {
+        return (text, None);
+    };
+    let mut numbers = rest[j + " at line ".len()..].split(" column ");
+    let line = numbers.next().and_then(|n| n.trim().parse().ok());
+    let column = numbers.next().and_then(|n| n.trim().parse().ok());
+    match (line, column) {
+        (Some(line), Some(column)) => (problem, Some((&rest[..j], line, column))),
+        _ => (text, None),
+    }
 }
 
 /// `!` starts a YAML tag, which catalogue files never use; the usual cause is `!P`.
