@@ -142,20 +142,10 @@ pub fn generate(options: &Options) -> Generated {
         .map(|i| format!("c{i}"))
         .collect();
     let spec = catalog::CatalogSpec {
-        bits: bit_names.clone(),
-        classes: class_names
-            .iter()
-            .cloned()
-            .zip(built.domain.classes.iter().copied())
-            .collect(),
-        generic: built
-            .generic
-            .iter()
-            .map(|g| catalog::GenericAction {
-                requires: g.requires,
-                moves_arm: g.moves_arm,
-            })
-            .collect(),
+        bits: &bit_names,
+        class_names: &class_names,
+        class_bits: &built.domain.classes,
+        generic: &built.generic,
         pour_requires: built.pour_requires,
     };
     let rendered = catalog::render(&spec, "generated");

@@ -358,10 +358,10 @@ impl Builder {
         debug_assert_eq!(home, 0);
     }
 
+    /// A grasp-failure state, released straight back to `home` (the grasp-failure path
+    /// must reach the initial state without the user).
     fn add_empty(&mut self) {
-        let Some(to) = self.pick(&self.idle_states()) else {
-            return;
-        };
+        let to = 0;
         let id = self.add_state(Role::Empty, true);
         self.push(
             Decl {
@@ -391,8 +391,8 @@ impl Builder {
             self.intent_transition(parent, class, None, id, actions);
             let back = self.pick(&self.idle_states()[..]).filter(|&b| b != id);
             let back = back.unwrap_or(0);
-            let actions = self.idle_actions();
             if self.rng.random_bool(0.5) {
+                let actions = self.quiet_actions();
                 let claim = self.b.domain.action_failed();
                 self.push(
                     Decl {
@@ -406,6 +406,7 @@ impl Builder {
                 );
             } else {
                 let class = self.rng.random_range(0..self.b.domain.classes.len());
+                let actions = self.idle_actions();
                 self.intent_transition(id, class, None, back, actions);
             }
             return;
@@ -452,6 +453,15 @@ impl Builder {
             0 => vec![],
             1 => vec![Call::Wave],
             _ => vec![self.reach()],
+        }
+    }
+
+    /// Actions that do not move the arm, for transitions not triggered by intent.
+    fn quiet_actions(&mut self) -> Vec<Call> {
+        if self.rng.random_bool(0.5) {
+            vec![]
+        } else {
+            vec![Call::Wave]
         }
     }
 
@@ -634,11 +644,7 @@ impl Builder {
                 let Some(to) = self.pick(&self.idle_states()) else {
                     return;
                 };
-                let actions = if self.rng.random_bool(0.5) {
-                    vec![]
-                } else {
-                    vec![Call::Wave]
-                };
+                let actions = self.quiet_actions();
                 self.action_failed(from, to, actions);
             }
         }
