@@ -200,7 +200,7 @@ fn load_catalog(args: &CheckArgs, grammar: &Path) -> Result<Catalog, Vec<Diagnos
 
 /// `objects.yaml` in the grammar's directory's parent, else in the current directory or the
 /// nearest ancestor that has one.
-fn find_objects(grammar: &Path) -> Option<PathBuf> {
+pub(super) fn find_objects(grammar: &Path) -> Option<PathBuf> {
     let beside = grammar
         .parent()
         .and_then(Path::parent)
@@ -230,7 +230,10 @@ fn summary(outcome: &Outcome, errors: usize, warnings: usize) -> String {
             parts.push(format!("{} verified", count(declared, "property")));
         }
         Some((declared, violated)) if violated > 0 => {
-            parts.push(format!("{violated} of {} violated", count(declared, "property")));
+            parts.push(format!(
+                "{violated} of {} violated",
+                count(declared, "property")
+            ));
         }
         _ => {}
     }

@@ -6,7 +6,10 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod check;
+mod export;
 mod fmt;
+mod graph;
+mod input;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
 #[derive(Parser, Debug)]
@@ -23,6 +26,10 @@ enum Command {
     Check(check::CheckArgs),
     /// Print the canonical form of a grammar, or check files are in it.
     Fmt(fmt::FmtArgs),
+    /// Print the machine as a Graphviz or Mermaid diagram.
+    Graph(graph::GraphArgs),
+    /// Print the machine as a Promela model for the SPIN model checker.
+    Export(export::ExportArgs),
 }
 
 /// Runs the parsed command.
@@ -30,5 +37,7 @@ pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(&args),
+        Command::Graph(args) => graph::run(&args),
+        Command::Export(args) => export::run(&args),
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod codes;
 pub mod compile;
+pub mod export;
 pub mod generate;
 pub mod model;
 mod semantics;

@@ -43,3 +43,36 @@ pub fn spin() -> PathBuf {
     );
     spin
 }
+
+/// Graphviz's `dot` from Debian, checked to run.
+pub fn dot() -> PathBuf {
+    let dot = PathBuf::from("dot");
+    let ok = Command::new(&dot)
+        .arg("-V")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        ok,
+        "peer missing: `dot -V` failed; run scripts/test-all (installs Debian's graphviz)"
+    );
+    dot
+}
+
+/// The script that parses a Mermaid diagram on stdin with Mermaid's own parser (run it with
+/// `node`), from the Node.js peers `scripts/test-all` installs in `target/peers-node`.
+pub fn mermaid_parser() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/peers-node");
+    let script = dir.join("parse-mermaid.mjs");
+    let ok = script.is_file()
+        && dir.join("node_modules/mermaid").is_dir()
+        && Command::new("node")
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success());
+    assert!(
+        ok,
+        "peer missing: node or {} with Mermaid; run scripts/test-all",
+        script.display()
+    );
+    script
+}
