@@ -6,7 +6,10 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod check;
+mod export;
 mod fmt;
+mod graph;
+mod input;
 mod ursim;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
@@ -26,6 +29,10 @@ enum Command {
     Fmt(fmt::FmtArgs),
     /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
     Ursim(ursim::UrsimArgs),
+    /// Print the machine as a Graphviz or Mermaid diagram.
+    Graph(graph::GraphArgs),
+    /// Print the machine as a Promela model for the SPIN model checker.
+    Export(export::ExportArgs),
 }
 
 /// Runs the parsed command.
@@ -34,5 +41,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(&args),
         Command::Ursim(args) => ursim::run(args),
+        Command::Graph(args) => graph::run(&args),
+        Command::Export(args) => export::run(&args),
     }
 }
