@@ -7,7 +7,7 @@ use crate::machine::codes;
 use crate::machine::model::{Held, StateId, Stimulus, Trigger};
 
 use super::domain::Domain;
-use super::{list, state_name_span};
+use super::{join, state_name_span};
 
 /// Runs the coverage checks.
 pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
@@ -51,10 +51,13 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
             }
         }
         if !unhandled.is_empty() {
-            let objects = list(unhandled.iter().map(|o| {
-                o.describe(machine)
-                    .trim_start_matches("intent at ")
-                    .to_string()
+            let objects = join(unhandled.iter().map(|o| match o.class() {
+                Some(class) => format!(
+                    "`{}` ({})",
+                    machine.classes[class.0].name,
+                    o.gazed().map_or_else(String::new, |b| machine.describe_bits(b))
+                ),
+                None => o.describe(machine).trim_start_matches("intent at ").to_string(),
             }));
             let patterns: Vec<String> = unhandled
                 .iter()

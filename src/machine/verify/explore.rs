@@ -74,10 +74,11 @@ impl Space {
             };
             space.visit(config, None, &mut index, &mut queue);
         }
+        let mut steps: Vec<(Cause, TransitionId)> = Vec::new();
         while let Some(from) = queue.pop_front() {
             let config = space.configs[from];
             let start = domain.user_state(config.state, config.held);
-            let mut steps: Vec<(Cause, TransitionId)> = Vec::new();
+            steps.clear();
             if let Some(entry) = domain.entry(config.state) {
                 steps.push((Cause::Entry, entry));
             } else {
@@ -87,12 +88,12 @@ impl Space {
                     }
                 }
             }
-            for (cause, t) in steps {
+            for &(cause, t) in &steps {
                 let stimulus = match cause {
                     Cause::Stimulus(k) => Some(&domain.stimuli[k]),
                     Cause::Entry => None,
                 };
-                let (end, _) = domain.plans[t.0].apply(machine, start, stimulus);
+                let (end, _) = domain.plans[t.0].apply(start, stimulus);
                 let next = Config {
                     state: machine.transitions[t.0].to,
                     held: end.held,

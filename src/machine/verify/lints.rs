@@ -1,14 +1,14 @@
 //! Declarations that are probably mistakes: a kind nobody names (W003) and two states that
 //! one concrete user state matches (W004).
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 use crate::grammar::Diagnostic;
 use crate::machine::codes;
 use crate::machine::model::StateId;
 
 use super::domain::Domain;
-use super::plan::describe_user_state;
+use super::plan::{UserState, describe_user_state};
 use super::state_name_span;
 
 /// Runs the lints.
@@ -27,42 +27,38 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
             );
         }
     }
-    // Bucket states by the concrete user states they match: linear in states × objects.
-    let mut buckets: HashMap<_, Vec<StateId>> = HashMap::new();
+    // Bucket states by the concrete user states they match (linear in states × objects);
+    // each state is reported once, against the first earlier state it shares a bucket with.
+    let mut buckets: HashMap<UserState, StateId> = HashMap::new();
     for s in 0..machine.states.len() {
-        for held in domain.held_values(StateId(s)) {
-            buckets
-                .entry(domain.user_state(StateId(s), held))
-                .or_default()
-                .push(StateId(s));
-        }
-    }
-    let mut buckets: Vec<_> = buckets.into_iter().filter(|(_, s)| s.len() > 1).collect();
-    buckets.sort_by_key(|(_, states)| states[0]);
-    let mut reported = HashSet::new();
-    for (user, states) in buckets {
-        let first = states[0];
-        for &other in &states[1..] {
-            if !reported.insert((first, other)) {
-                continue;
+        let state = StateId(s);
+        let mut overlap = None;
+        for held in domain.held_values(state) {
+            let user = domain.user_state(state, held);
+            let first = *buckets.entry(user).or_insert(state);
+            if first != state && overlap.is_none() {
+                overlap = Some((first, user));
             }
-            diags.push(
-                Diagnostic::warning(
-                    codes::OVERLAPPING_STATES,
-                    state_name_span(machine, other),
-                    format!(
-                        "states `{}` and `{}` both match {}",
-                        machine.states[first.0].name,
-                        machine.states[other.0].name,
-                        describe_user_state(machine, user)
-                    ),
-                )
-                .with_primary_label("this state")
-                .with_label(state_name_span(machine, first), "and this one")
-                .with_help(
-                    "make their grip or held patterns disjoint, so an observed hand names one state",
-                ),
-            );
         }
+        let Some((first, user)) = overlap else {
+            continue;
+        };
+        diags.push(
+            Diagnostic::warning(
+                codes::OVERLAPPING_STATES,
+                state_name_span(machine, state),
+                format!(
+                    "states `{}` and `{}` both match {}",
+                    machine.states[first.0].name,
+                    machine.states[s].name,
+                    describe_user_state(machine, user)
+                ),
+            )
+            .with_primary_label("this state")
+            .with_label(state_name_span(machine, first), "and this one")
+            .with_help(
+                "make their grip or held patterns disjoint, so an observed hand names one state",
+            ),
+        );
     }
 }

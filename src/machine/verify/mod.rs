@@ -120,12 +120,12 @@ fn state_name_span(machine: &Machine, state: StateId) -> Span {
     }
 }
 
-/// `` `a`, `b` and `c` `` for messages.
-fn list(names: impl IntoIterator<Item = String>) -> String {
-    let names: Vec<String> = names.into_iter().map(|n| format!("`{n}`")).collect();
+/// `a, b or c` for messages.
+fn join(items: impl IntoIterator<Item = String>) -> String {
+    let names: Vec<String> = items.into_iter().collect();
     match names.as_slice() {
         [] => String::new(),
         [one] => one.clone(),
-        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+        [init @ .., last] => format!("{} or {last}", init.join(", ")),
     }
 }

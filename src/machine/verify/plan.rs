@@ -15,14 +15,49 @@ pub struct UserState {
 }
 
 /// A requirement that did not hold, at the `action`-th call of the plan.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Unmet {
     /// Index of the call in the plan.
     pub action: usize,
-    /// What was required, e.g. `grip open`.
-    pub required: String,
-    /// What the user state was, e.g. `grip closed`.
-    pub actual: String,
+    /// What was wrong.
+    pub failure: Failure,
+    /// The user state the action found.
+    pub found: UserState,
+}
+
+/// Which requirement failed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Failure {
+    /// The grip was not the required one.
+    Grip(Grip),
+    /// The hand had to hold this (and did not).
+    Holds(HoldsRequirement),
+    /// The action takes the gazed object, but there is none (not an intent).
+    NoGazedObject,
+}
+
+impl Unmet {
+    /// What was required and what was found, e.g. (`grip open`, `grip closed`).
+    pub fn describe(&self, machine: &Machine) -> (String, String) {
+        match self.failure {
+            Failure::Grip(grip) => (describe_grip(grip), describe_grip(self.found.grip)),
+            Failure::Holds(requirement) => {
+                let required = match requirement {
+                    HoldsRequirement::Nothing => "holding nothing".to_string(),
+                    HoldsRequirement::Something => "holding an object".to_string(),
+                    HoldsRequirement::Matching(p) => format!(
+                        "holding an object matching `{}`",
+                        machine.describe_pattern(p)
+                    ),
+                };
+                (required, describe_held(machine, self.found.held))
+            }
+            Failure::NoGazedObject => (
+                "a gazed object to take".to_string(),
+                "no gazed object (the transition is not triggered by intent)".to_string(),
+            ),
+        }
+    }
 }
 
 /// A transition's actions, looked up once in the catalogue.
@@ -47,12 +82,7 @@ impl<'c> Plan<'c> {
     /// Runs the plan from `start` on `stimulus` (`None`: an entry transition, no gazed
     /// object). A lost grasp empties the hand before the plan runs. Returns the final user
     /// state and the first unmet requirement; later requirements are still applied.
-    pub fn apply(
-        &self,
-        machine: &Machine,
-        start: UserState,
-        stimulus: Option<&Stimulus>,
-    ) -> (UserState, Option<Unmet>) {
+    pub fn apply(&self, start: UserState, stimulus: Option<&Stimulus>) -> (UserState, Option<Unmet>) {
         let mut state = start;
         if stimulus == Some(&Stimulus::GraspLost) {
             state.held = None;
@@ -62,12 +92,11 @@ impl<'c> Plan<'c> {
         for (i, action) in self.actions.iter().enumerate() {
             let Some(action) = action else { continue };
             if unmet.is_none() {
-                unmet =
-                    requirement(machine, action, state, gazed).map(|(required, actual)| Unmet {
-                        action: i,
-                        required,
-                        actual,
-                    });
+                unmet = failure(action, state, gazed).map(|failure| Unmet {
+                    action: i,
+                    failure,
+                    found: state,
+                });
             }
             if let Some(grip) = action.changes.grip {
                 state.grip = grip;
@@ -82,40 +111,25 @@ impl<'c> Plan<'c> {
     }
 }
 
-/// The first requirement of `action` that `state` fails, as (required, actual).
-fn requirement(
-    machine: &Machine,
-    action: &Action,
-    state: UserState,
-    gazed: Option<AffordanceSet>,
-) -> Option<(String, String)> {
+/// The first requirement of `action` that `state` fails.
+fn failure(action: &Action, state: UserState, gazed: Option<AffordanceSet>) -> Option<Failure> {
     if let Some(grip) = action.requires.grip
         && grip != state.grip
     {
-        return Some((describe_grip(grip), describe_grip(state.grip)));
+        return Some(Failure::Grip(grip));
     }
-    let holding = describe_held(machine, state.held);
-    match (action.requires.holds, state.held) {
-        (Some(HoldsRequirement::Nothing), Some(_)) => {
-            return Some(("holding nothing".to_string(), holding));
+    if let Some(requirement) = action.requires.holds {
+        let holds = match (requirement, state.held) {
+            (HoldsRequirement::Nothing, held) => held.is_none(),
+            (HoldsRequirement::Something, held) => held.is_some(),
+            (HoldsRequirement::Matching(p), held) => held.is_some_and(|b| p.matches(b)),
+        };
+        if !holds {
+            return Some(Failure::Holds(requirement));
         }
-        (Some(HoldsRequirement::Something), None) => {
-            return Some(("holding an object".to_string(), holding));
-        }
-        (Some(HoldsRequirement::Matching(p)), held) if !held.is_some_and(|b| p.matches(b)) => {
-            let required = format!(
-                "holding an object matching `{}`",
-                machine.describe_pattern(p)
-            );
-            return Some((required, holding));
-        }
-        _ => {}
     }
     if action.changes.holds == Some(HoldsChange::Gazed) && gazed.is_none() {
-        return Some((
-            "a gazed object to take".to_string(),
-            "no gazed object (the transition is not triggered by intent)".to_string(),
-        ));
+        return Some(Failure::NoGazedObject);
     }
     None
 }

@@ -34,21 +34,23 @@ fn consistency(domain: &Domain, id: TransitionId, diags: &mut Vec<Diagnostic>) {
                     return;
                 }
                 let stimulus = k.map(|k| &domain.stimuli[k]);
-                let (end, unmet) = domain.plans[id.0].apply(machine, start, stimulus);
-                let witness = witness(domain, from, held, k);
+                let (end, unmet) = domain.plans[id.0].apply(start, stimulus);
+                let witness = || witness(domain, from, held, k);
                 if let Some(unmet) = unmet.filter(|_| !unmet_reported) {
                     unmet_reported = true;
                     let call = &transition.actions[unmet.action];
+                    let (required, found) = unmet.describe(machine);
+                    let witness = witness();
                     diags.push(
                         Diagnostic::error(
                             codes::REQUIREMENT_FAILS,
                             call.span.clone(),
                             format!(
-                                "`{}` requires {}, but {witness} it finds {}",
-                                call.name, unmet.required, unmet.actual
+                                "`{}` requires {required}, but {witness} it finds {found}",
+                                call.name
                             ),
                         )
-                        .with_primary_label(format!("requires {}", unmet.required))
+                        .with_primary_label(format!("requires {required}"))
                         .with_label(transition.span.clone(), "in this transition")
                         .with_help(
                             "reorder or change the actions, or the source states, so each \
@@ -64,7 +66,8 @@ fn consistency(domain: &Domain, id: TransitionId, diags: &mut Vec<Diagnostic>) {
                             codes::WRONG_TARGET,
                             transition.span.clone(),
                             format!(
-                                "{witness} the plan ends in {}, which the target `{}` does not match",
+                                "{} the plan ends in {}, which the target `{}` does not match",
+                                witness(),
                                 describe_user_state(machine, end),
                                 target.name
                             ),

@@ -38,19 +38,16 @@ pub fn check(domain: &Domain, space: &Space, diags: &mut Vec<Diagnostic>) -> Vec
         .collect()
 }
 
-/// True when `edge` runs `action` at a gazed object matching `at` while the configuration it
-/// leaves does not hold an object matching `unless_holds`.
-fn violates(domain: &Domain, space: &Space, edge: &Edge, kind: &PropertyKind) -> bool {
+/// True when `edge` runs the action (`runs[transition]`) at a gazed object matching `at`
+/// while the configuration it leaves does not hold an object matching `unless_holds`.
+fn violates(domain: &Domain, space: &Space, edge: &Edge, runs: &[bool], kind: &PropertyKind) -> bool {
     let PropertyKind::Never {
-        action,
-        at,
-        unless_holds,
+        at, unless_holds, ..
     } = kind
     else {
         return false;
     };
-    let transition = &domain.machine.transitions[edge.transition.0];
-    if !transition.actions.iter().any(|a| &a.name == action) {
+    if !runs[edge.transition.0] {
         return false;
     }
     let gazed = match edge.cause {
@@ -64,11 +61,20 @@ fn violates(domain: &Domain, space: &Space, edge: &Edge, kind: &PropertyKind) ->
 }
 
 fn never(domain: &Domain, space: &Space, property: &Property) -> Option<Diagnostic> {
+    let PropertyKind::Never { action, .. } = &property.kind else {
+        return None;
+    };
+    let runs: Vec<bool> = domain
+        .machine
+        .transitions
+        .iter()
+        .map(|t| t.actions.iter().any(|a| &a.name == action))
+        .collect();
     // Edges are grouped by source in breadth-first order: the first violation is shortest.
     let edge = space
         .edges
         .iter()
-        .find(|e| violates(domain, space, e, &property.kind))?;
+        .find(|e| violates(domain, space, e, &runs, &property.kind))?;
     let mut trace = space.trace_to(domain, edge.from);
     trace.push(space.step(domain, edge));
     let machine = domain.machine;
@@ -76,9 +82,6 @@ fn never(domain: &Domain, space: &Space, property: &Property) -> Option<Diagnost
     let observation = match edge.cause {
         Cause::Stimulus(k) => domain.stimuli[k].describe(machine),
         Cause::Entry => "entry".to_string(),
-    };
-    let PropertyKind::Never { action, .. } = &property.kind else {
-        return None;
     };
     Some(
         Diagnostic::error(
