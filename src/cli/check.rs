@@ -5,14 +5,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
-use serde_json::{Value, json};
+use serde::Serialize;
+use serde_json::Value;
 
 use gazegrammar::catalog::Catalog;
 use gazegrammar::grammar::{self, Diagnostic, SourceFile};
 use gazegrammar::machine::{self, VerifyOptions, codes};
-
-/// The code of a grammar file that cannot be read.
-const UNREADABLE_GRAMMAR: &str = "E009";
 
 /// Arguments of `gazegrammar check`.
 #[derive(Args, Debug)]
@@ -57,6 +55,21 @@ enum Format {
     Json,
 }
 
+/// The JSON report, fields in this order.
+#[derive(Serialize)]
+struct Report {
+    /// True when the exit status is 0.
+    ok: bool,
+    /// The grammar file as given.
+    grammar: String,
+    /// Number of states, once compiled.
+    states: Option<usize>,
+    /// Number of transitions (`on` declarations), once compiled.
+    transitions: Option<usize>,
+    /// Every diagnostic, as `grammar::render::json` writes it.
+    diagnostics: Vec<Value>,
+}
+
 /// What a check run found, before printing.
 struct Outcome {
     /// The grammar file as given.
@@ -98,18 +111,24 @@ pub fn run(args: CheckArgs) -> ExitCode {
             eprintln!("{}", summary(&outcome, errors, warnings));
         }
         Format::Json => {
-            let object = json!({
-                "ok": status == 0,
-                "grammar": outcome.grammar.display().to_string(),
-                "states": outcome.size.map(|s| s.0),
-                "transitions": outcome.size.map(|s| s.1),
-                "diagnostics": outcome
+            let report = Report {
+                ok: status == 0,
+                grammar: outcome.grammar.display().to_string(),
+                states: outcome.size.map(|s| s.0),
+                transitions: outcome.size.map(|s| s.1),
+                diagnostics: outcome
                     .diagnostics
                     .iter()
                     .map(grammar::render::json)
-                    .collect::<Vec<Value>>(),
-            });
-            println!("{object}");
+                    .collect(),
+            };
+            match serde_json::to_string(&report) {
+                Ok(text) => println!("{text}"),
+                Err(e) => {
+                    eprintln!("error: cannot write the JSON report: {e}");
+                    return ExitCode::from(2);
+                }
+            }
         }
     }
     ExitCode::from(status)
@@ -124,18 +143,10 @@ fn check(args: &CheckArgs, path: PathBuf) -> Outcome {
         diagnostics: Vec::new(),
         input_failed: true,
     };
-    let source = match SourceFile::read(&path) {
+    let source = match SourceFile::load(&path) {
         Ok(source) => source,
-        Err(e) => {
-            let empty = SourceFile::new(&path, "");
-            outcome.diagnostics.push(
-                Diagnostic::error(
-                    UNREADABLE_GRAMMAR,
-                    empty.span(0, 0),
-                    format!("cannot read `{}`: {e}", path.display()),
-                )
-                .with_help("pass the path of a `.grammar` file"),
-            );
+        Err(d) => {
+            outcome.diagnostics.push(d);
             return outcome;
         }
     };
@@ -226,7 +237,7 @@ fn summary(outcome: &Outcome, errors: usize, warnings: usize) -> String {
         parts.push(count(transitions, "transition"));
     }
     match outcome.properties {
-        Some((declared, 0)) if errors == 0 => {
+        Some((declared, 0)) if errors == 0 && declared > 0 => {
             parts.push(format!("{} verified", count(declared, "property")));
         }
         Some((declared, violated)) if violated > 0 => {

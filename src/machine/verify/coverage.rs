@@ -15,8 +15,10 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
     let mut fires = vec![false; machine.transitions.len()];
     for s in 0..machine.states.len() {
         let state = StateId(s);
-        if let Some(&entry) = domain.entries(state).first() {
-            fires[entry.0] = true;
+        if domain.is_transient(state) {
+            for entry in domain.entries(state) {
+                fires[entry.0] = true;
+            }
             continue;
         }
         let name = &machine.states[s].name;
@@ -51,13 +53,19 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
             }
         }
         if !unhandled.is_empty() {
-            let objects = join(unhandled.iter().map(|o| match o.class() {
-                Some(class) => format!(
-                    "`{}` ({})",
-                    machine.classes[class.0].name,
-                    o.gazed().map_or_else(String::new, |b| machine.describe_bits(b))
-                ),
-                None => o.describe(machine).trim_start_matches("intent at ").to_string(),
+            let objects = join(unhandled.iter().map(|o| {
+                match o.class() {
+                    Some(class) => format!(
+                        "`{}` ({})",
+                        machine.classes[class.0].name,
+                        o.gazed()
+                            .map_or_else(String::new, |b| machine.describe_bits(b))
+                    ),
+                    None => o
+                        .describe(machine)
+                        .trim_start_matches("intent at ")
+                        .to_string(),
+                }
             }));
             let patterns: Vec<String> = unhandled
                 .iter()

@@ -82,7 +82,11 @@ impl<'c> Plan<'c> {
     /// Runs the plan from `start` on `stimulus` (`None`: an entry transition, no gazed
     /// object). A lost grasp empties the hand before the plan runs. Returns the final user
     /// state and the first unmet requirement; later requirements are still applied.
-    pub fn apply(&self, start: UserState, stimulus: Option<&Stimulus>) -> (UserState, Option<Unmet>) {
+    pub fn apply(
+        &self,
+        start: UserState,
+        stimulus: Option<&Stimulus>,
+    ) -> (UserState, Option<Unmet>) {
         let mut state = start;
         if stimulus == Some(&Stimulus::GraspLost) {
             state.held = None;

@@ -40,7 +40,13 @@ pub fn check(domain: &Domain, space: &Space, diags: &mut Vec<Diagnostic>) -> Vec
 
 /// True when `edge` runs the action (`runs[transition]`) at a gazed object matching `at`
 /// while the configuration it leaves does not hold an object matching `unless_holds`.
-fn violates(domain: &Domain, space: &Space, edge: &Edge, runs: &[bool], kind: &PropertyKind) -> bool {
+fn violates(
+    domain: &Domain,
+    space: &Space,
+    edge: &Edge,
+    runs: &[bool],
+    kind: &PropertyKind,
+) -> bool {
     let PropertyKind::Never {
         at, unless_holds, ..
     } = kind
@@ -89,7 +95,7 @@ fn never(domain: &Domain, space: &Space, property: &Property) -> Option<Diagnost
             property.span.clone(),
             format!(
                 "property `{}` is violated: in {}, {observation} runs `{action}`",
-                property.span.text(),
+                written(property),
                 domain.describe_config(config.state, config.held)
             ),
         )
@@ -121,7 +127,7 @@ fn always_reaches(
             property.span.clone(),
             format!(
                 "property `{}` is violated: from {}, `{name}` can no longer be reached",
-                property.span.text(),
+                written(property),
                 domain.describe_config(config.state, config.held)
             ),
         )
@@ -130,4 +136,11 @@ fn always_reaches(
         .with_help("the trace is the shortest run from the initial state into the dead end")
         .with_trace(trace),
     )
+}
+
+/// The property as written after the keyword, e.g. `never drop at G`.
+fn written(property: &Property) -> String {
+    let text = property.span.text();
+    let text = text.strip_prefix("property").unwrap_or(text);
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
 }
