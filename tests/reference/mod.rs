@@ -7,7 +7,7 @@
 use std::collections::{HashMap, HashSet, VecDeque};
 
 use gazegrammar::catalog::{Catalog, HoldsChange, HoldsRequirement};
-use gazegrammar::grammar::ast::{self, EventKind, GuardExpr, Grip, Holds, Item};
+use gazegrammar::grammar::ast::{self, EventKind, Grip, GuardExpr, Holds, Item};
 
 /// Required-set and required-clear bit masks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -227,9 +227,7 @@ impl<'c> Reference<'c> {
             (REvent::Intent(alternatives), Obs::Intent { bits, .. }) => {
                 alternatives.iter().any(|p| p.matches(*bits))
             }
-            (REvent::GraspLost, Obs::GraspLost) | (REvent::ActionFailed, Obs::ActionFailed) => {
-                true
-            }
+            (REvent::GraspLost, Obs::GraspLost) | (REvent::ActionFailed, Obs::ActionFailed) => true,
             _ => false,
         };
         let class = match obs {
@@ -256,15 +254,22 @@ impl<'c> Reference<'c> {
             .any(|i| i.from.contains(&state) && Self::event_matches(&i.event, &i.guard, obs))
     }
 
-    /// The entry transition taken on entering `state`: the first whose guard holds with no
+    /// The entry transitions that run on entering `state`: those whose guard holds with no
     /// gazed object.
+    pub fn entries(&self, state: usize) -> Vec<usize> {
+        (0..self.transitions.len())
+            .filter(|&t| {
+                let tr = &self.transitions[t];
+                tr.event == REvent::Entry
+                    && tr.from.contains(&state)
+                    && tr.guard.as_ref().is_none_or(|g| Self::guard(g, None))
+            })
+            .collect()
+    }
+
+    /// The entry transition taken on entering `state`: the first of [`Self::entries`].
     pub fn entry(&self, state: usize) -> Option<usize> {
-        (0..self.transitions.len()).find(|&t| {
-            let tr = &self.transitions[t];
-            tr.event == REvent::Entry
-                && tr.from.contains(&state)
-                && tr.guard.as_ref().is_none_or(|g| Self::guard(g, None))
-        })
+        self.entries(state).first().copied()
     }
 
     /// Applies transition `t`'s actions to (grip, held); returns the end and whether every
@@ -364,7 +369,10 @@ impl<'c> Reference<'c> {
                     .collect();
                 values.sort_unstable();
                 values.dedup();
-                values.into_iter().map(|b| (self.initial, Some(b))).collect()
+                values
+                    .into_iter()
+                    .map(|b| (self.initial, Some(b)))
+                    .collect()
             }
         }
     }
@@ -422,7 +430,12 @@ impl<'c> Reference<'c> {
                 let confs: Vec<Conf> = dist.keys().copied().collect();
                 let succ: HashMap<Conf, Vec<Conf>> = confs
                     .iter()
-                    .map(|&c| (c, self.successors(c, &obs).into_iter().map(|s| s.2).collect()))
+                    .map(|&c| {
+                        (
+                            c,
+                            self.successors(c, &obs).into_iter().map(|s| s.2).collect(),
+                        )
+                    })
                     .collect();
                 let mut good: HashSet<Conf> =
                     confs.iter().copied().filter(|c| c.0 == *target).collect();
