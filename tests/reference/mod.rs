@@ -297,16 +297,15 @@ impl<'c> Reference<'c> {
             if action.requires.grip.is_some_and(|g| g != grip) {
                 legal = false;
             }
-            match (action.requires.holds, held) {
-                (Some(HoldsRequirement::Nothing), Some(_))
-                | (Some(HoldsRequirement::Something), None) => legal = false,
+            let holds_ok = match (action.requires.holds, held) {
+                (Some(HoldsRequirement::Nothing), h) => h.is_none(),
+                (Some(HoldsRequirement::Something), h) => h.is_some(),
                 (Some(HoldsRequirement::Matching(p)), h) => {
-                    if !h.is_some_and(|b| b & p.set == p.set && b & p.clear == 0) {
-                        legal = false;
-                    }
+                    h.is_some_and(|b| b & p.set == p.set && b & p.clear == 0)
                 }
-                _ => {}
-            }
+                (None, _) => true,
+            };
+            legal &= holds_ok;
             if let Some(g) = action.changes.grip {
                 grip = g;
             }
