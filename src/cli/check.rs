@@ -211,7 +211,7 @@ fn load_catalog(args: &CheckArgs, grammar: &Path) -> Result<Catalog, Vec<Diagnos
 
 /// `objects.yaml` in the grammar's directory's parent, else in the current directory or the
 /// nearest ancestor that has one.
-fn find_objects(grammar: &Path) -> Option<PathBuf> {
+pub(super) fn find_objects(grammar: &Path) -> Option<PathBuf> {
     let beside = grammar
         .parent()
         .and_then(Path::parent)
