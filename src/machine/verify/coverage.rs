@@ -7,7 +7,7 @@ use crate::machine::codes;
 use crate::machine::model::{Held, StateId, Stimulus, Trigger};
 
 use super::domain::Domain;
-use super::{list, state_name_span};
+use super::{join, state_name_span};
 
 /// Runs the coverage checks.
 pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
@@ -15,8 +15,10 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
     let mut fires = vec![false; machine.transitions.len()];
     for s in 0..machine.states.len() {
         let state = StateId(s);
-        if let Some(&entry) = domain.entries(state).first() {
-            fires[entry.0] = true;
+        if domain.is_transient(state) {
+            for entry in domain.entries(state) {
+                fires[entry.0] = true;
+            }
             continue;
         }
         let name = &machine.states[s].name;
@@ -51,10 +53,19 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
             }
         }
         if !unhandled.is_empty() {
-            let objects = list(unhandled.iter().map(|o| {
-                o.describe(machine)
-                    .trim_start_matches("intent at ")
-                    .to_string()
+            let objects = join(unhandled.iter().map(|o| {
+                match o.class() {
+                    Some(class) => format!(
+                        "`{}` ({})",
+                        machine.classes[class.0].name,
+                        o.gazed()
+                            .map_or_else(String::new, |b| machine.describe_bits(b))
+                    ),
+                    None => o
+                        .describe(machine)
+                        .trim_start_matches("intent at ")
+                        .to_string(),
+                }
             }));
             let patterns: Vec<String> = unhandled
                 .iter()
