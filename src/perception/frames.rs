@@ -51,6 +51,11 @@ frame!(
     Tool,
     "tool"
 );
+frame!(
+    /// The eye tracker's scene camera (x right, y down, z forward).
+    Scene,
+    "scene"
+);
 
 /// A point in frame `F`, in metres.
 #[derive(Clone, Copy, PartialEq)]
@@ -118,6 +123,68 @@ impl<F: Frame> Point3<F> {
     }
 }
 
+/// A displacement (free vector) in frame `F`, in metres; unlike a point it ignores translation.
+#[derive(Clone, Copy, PartialEq)]
+pub struct Vector3<F: Frame> {
+    /// Components in metres.
+    pub coords: NVector3<f64>,
+    frame: PhantomData<F>,
+}
+
+impl<F: Frame> fmt::Debug for Vector3<F> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "Vector3<{}>({}, {}, {})",
+            F::NAME,
+            self.coords.x,
+            self.coords.y,
+            self.coords.z
+        )
+    }
+}
+
+impl<F: Frame> Vector3<F> {
+    /// A vector from components in metres.
+    pub fn new(x: f64, y: f64, z: f64) -> Self {
+        Vector3::from_vector(NVector3::new(x, y, z))
+    }
+
+    /// A vector from a nalgebra vector in metres.
+    pub fn from_vector(coords: NVector3<f64>) -> Self {
+        Vector3 {
+            coords,
+            frame: PhantomData,
+        }
+    }
+
+    /// Length in metres.
+    pub fn norm(&self) -> f64 {
+        self.coords.norm()
+    }
+}
+
+impl<F: Frame> std::ops::Sub for Point3<F> {
+    type Output = Vector3<F>;
+    fn sub(self, rhs: Point3<F>) -> Vector3<F> {
+        Vector3::from_vector(self.coords - rhs.coords)
+    }
+}
+
+impl<F: Frame> std::ops::Add<Vector3<F>> for Point3<F> {
+    type Output = Point3<F>;
+    fn add(self, rhs: Vector3<F>) -> Point3<F> {
+        Point3::from_vector(self.coords + rhs.coords)
+    }
+}
+
+impl<F: Frame> std::ops::Sub<Vector3<F>> for Point3<F> {
+    type Output = Point3<F>;
+    fn sub(self, rhs: Vector3<F>) -> Point3<F> {
+        Point3::from_vector(self.coords - rhs.coords)
+    }
+}
+
 /// A rigid transform that maps points in frame `From` to frame `To`
 /// (the pose of `From` expressed in `To`).
 #[derive(Clone, Copy, PartialEq)]
@@ -160,6 +227,21 @@ impl<From: Frame, To: Frame> Isometry<From, To> {
     /// Maps a point.
     pub fn transform(&self, p: &Point3<From>) -> Point3<To> {
         Point3::from_vector(self.iso.transform_point(&NPoint3::from(p.coords)).coords)
+    }
+
+    /// Maps a free vector (rotation only).
+    pub fn transform_vector(&self, v: &Vector3<From>) -> Vector3<To> {
+        Vector3::from_vector(self.iso.rotation * v.coords)
+    }
+
+    /// The translation part: the origin of `From` expressed in `To`, metres.
+    pub fn translation(&self) -> NVector3<f64> {
+        self.iso.translation.vector
+    }
+
+    /// The rotation part.
+    pub fn rotation(&self) -> UnitQuaternion<f64> {
+        self.iso.rotation
     }
 }
 

@@ -3,6 +3,7 @@
 //! Pure functions and small state machines over timestamped samples. Uses only plain value
 //! types from `catalog` (class ids, affordance sets); never `grammar` or `machine`.
 
+pub mod camera;
 pub mod frames;
 pub mod observation;
 

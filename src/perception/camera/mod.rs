@@ -1,0 +1,355 @@
+//! Camera models: pinhole intrinsics with a lens distortion, deprojection of a pixel with its
+//! depth to a 3D point in the camera frame, and projection back. Conventions are
+//! librealsense's: pixel (0, 0) is the centre of the top-left pixel, depth is the z
+//! coordinate (not the range along the ray), x right, y down, z forward.
+
+mod distortion;
+mod file;
+mod paper_fov;
+
+pub use distortion::Distortion;
+pub use file::{CameraFileError, load_camera, parse_camera};
+pub use paper_fov::{FieldOfView, deproject_paper_fov};
+
+use thiserror::Error;
+
+use super::frames::{Camera, Frame, Point3};
+
+/// A position on the image in pixels; (0, 0) is the centre of the top-left pixel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pixel {
+    /// Column, pixels, growing to the right.
+    pub u: f64,
+    /// Row, pixels, growing downward.
+    pub v: f64,
+}
+
+impl Pixel {
+    /// A pixel position.
+    pub fn new(u: f64, v: f64) -> Self {
+        Pixel { u, v }
+    }
+}
+
+/// Focal lengths and principal point, in pixels, and the image size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Intrinsics {
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+    /// Horizontal focal length, pixels.
+    pub fx: f64,
+    /// Vertical focal length, pixels.
+    pub fy: f64,
+    /// Principal point column, pixels.
+    pub ppx: f64,
+    /// Principal point row, pixels.
+    pub ppy: f64,
+}
+
+/// The largest distance, in pixels, between a pixel and its deprojected ray projected back
+/// that deprojection accepts.
+pub const MAX_INVERSION_RESIDUAL_PX: f64 = 1e-3;
+
+/// Which deprojection to use.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Method {
+    /// The calibrated camera model (intrinsics + distortion), depth as z. The default.
+    #[default]
+    Pinhole,
+    /// The paper's angle / field-of-view method, depth as the range along the ray.
+    PaperFov,
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "pinhole" => Ok(Method::Pinhole),
+            "paper-fov" => Ok(Method::PaperFov),
+            other => Err(format!(
+                "unknown method `{other}`: use `pinhole` or `paper-fov`"
+            )),
+        }
+    }
+}
+
+/// Why a camera model cannot be built from the given parameters.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum CameraModelError {
+    /// Width or height is zero.
+    #[error("image size {width}x{height} is empty: width and height must be at least 1 pixel")]
+    EmptyImage {
+        /// Width, pixels.
+        width: u32,
+        /// Height, pixels.
+        height: u32,
+    },
+    /// A focal length is zero, negative or not finite.
+    #[error("focal length {name} = {value} must be a finite positive number of pixels")]
+    BadFocalLength {
+        /// `fx` or `fy`.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A principal point coordinate or a coefficient is not finite.
+    #[error("{name} = {value} is not a finite number")]
+    NotFinite {
+        /// Which parameter.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+}
+
+/// Why a pixel and depth cannot be deprojected, or a point projected.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DeprojectError {
+    /// The pixel has a NaN or infinite coordinate.
+    #[error("pixel ({u}, {v}) is not finite: check the eye tracker's output")]
+    PixelNotFinite {
+        /// Column.
+        u: f64,
+        /// Row.
+        v: f64,
+    },
+    /// The pixel lies outside the image.
+    #[error(
+        "pixel ({u}, {v}) is outside the {width}x{height} image (columns -0.5..{max_u}, rows -0.5..{max_v})",
+        max_u = *width as f64 - 0.5,
+        max_v = *height as f64 - 0.5
+    )]
+    PixelOutsideImage {
+        /// Column.
+        u: f64,
+        /// Row.
+        v: f64,
+        /// Image width.
+        width: u32,
+        /// Image height.
+        height: u32,
+    },
+    /// The depth is NaN, infinite or negative.
+    #[error("depth {depth_m} m is not a finite non-negative distance")]
+    BadDepth {
+        /// The depth given, metres.
+        depth_m: f64,
+    },
+    /// The depth is zero: the sensor had no data there.
+    #[error("depth is 0 (no data from the depth sensor at this pixel)")]
+    NoDepth,
+    /// The lens model cannot be inverted at this pixel: librealsense's fixed iteration count
+    /// did not converge (strong distortion near the image edge) or the ray is 90° or more
+    /// off axis.
+    #[error(
+        "the {model} distortion cannot be inverted at pixel ({u}, {v}): re-projecting the ray misses the pixel by {residual_px} px; check the coefficients, or keep gaze away from the image edge"
+    )]
+    NotInvertible {
+        /// Column.
+        u: f64,
+        /// Row.
+        v: f64,
+        /// The distortion model.
+        model: &'static str,
+        /// How far the re-projected ray lands from the pixel, pixels.
+        residual_px: f64,
+    },
+    /// The point to project is not finite.
+    #[error("point ({x}, {y}, {z}) is not finite")]
+    PointNotFinite {
+        /// x, metres.
+        x: f64,
+        /// y, metres.
+        y: f64,
+        /// z, metres.
+        z: f64,
+    },
+    /// The point to project is not in front of the camera.
+    #[error("point with z = {z} m is not in front of the camera (z must be > 0)")]
+    PointBehindCamera {
+        /// z, metres.
+        z: f64,
+    },
+}
+
+/// A calibrated camera: intrinsics and distortion, optionally the nominal field of view
+/// used by the paper's method.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraModel {
+    intrinsics: Intrinsics,
+    distortion: Distortion,
+    fov: Option<FieldOfView>,
+}
+
+impl CameraModel {
+    /// A camera model, checked: non-empty image, positive finite focal lengths, finite
+    /// principal point and coefficients.
+    pub fn new(intrinsics: Intrinsics, distortion: Distortion) -> Result<Self, CameraModelError> {
+        let Intrinsics {
+            width,
+            height,
+            fx,
+            fy,
+            ppx,
+            ppy,
+        } = intrinsics;
+        if width == 0 || height == 0 {
+            return Err(CameraModelError::EmptyImage { width, height });
+        }
+        for (name, value) in [("fx", fx), ("fy", fy)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(CameraModelError::BadFocalLength { name, value });
+            }
+        }
+        for (name, value) in [("ppx", ppx), ("ppy", ppy)] {
+            if !value.is_finite() {
+                return Err(CameraModelError::NotFinite { name, value });
+            }
+        }
+        if let Some(&value) = distortion.coefficients().iter().find(|c| !c.is_finite()) {
+            return Err(CameraModelError::NotFinite {
+                name: "a distortion coefficient",
+                value,
+            });
+        }
+        Ok(CameraModel {
+            intrinsics,
+            distortion,
+            fov: None,
+        })
+    }
+
+    /// The same model with a nominal field of view for [`Method::PaperFov`].
+    pub fn with_fov(mut self, fov: FieldOfView) -> Self {
+        self.fov = Some(fov);
+        self
+    }
+
+    /// The intrinsics.
+    pub fn intrinsics(&self) -> &Intrinsics {
+        &self.intrinsics
+    }
+
+    /// The distortion model.
+    pub fn distortion(&self) -> &Distortion {
+        &self.distortion
+    }
+
+    /// The field of view for the paper's method: the configured one, else the one the
+    /// focal lengths imply (`2 atan((W/2)/fx)`, `2 atan((H/2)/fy)`).
+    pub fn fov(&self) -> FieldOfView {
+        self.fov
+            .unwrap_or_else(|| FieldOfView::from_intrinsics(&self.intrinsics))
+    }
+
+    /// Checks that a pixel is finite and inside the image.
+    pub fn check_pixel(&self, pixel: Pixel) -> Result<(), DeprojectError> {
+        let Pixel { u, v } = pixel;
+        if !(u.is_finite() && v.is_finite()) {
+            return Err(DeprojectError::PixelNotFinite { u, v });
+        }
+        let (width, height) = (self.intrinsics.width, self.intrinsics.height);
+        if u < -0.5 || v < -0.5 || u > width as f64 - 0.5 || v > height as f64 - 0.5 {
+            return Err(DeprojectError::PixelOutsideImage {
+                u,
+                v,
+                width,
+                height,
+            });
+        }
+        Ok(())
+    }
+
+    /// The 3D point (camera frame, metres) seen at `pixel` with depth `depth_z_m` (the z
+    /// coordinate), as librealsense's `rs2_deproject_pixel_to_point`.
+    pub fn deproject(
+        &self,
+        pixel: Pixel,
+        depth_z_m: f64,
+    ) -> Result<Point3<Camera>, DeprojectError> {
+        self.check_pixel(pixel)?;
+        check_depth(depth_z_m)?;
+        let (x, y) = self.ray(pixel)?;
+        Ok(Point3::new(depth_z_m * x, depth_z_m * y, depth_z_m))
+    }
+
+    /// The undistorted ray through a checked pixel as `(X/Z, Y/Z)`; an error where the
+    /// distortion cannot be inverted (the re-projected ray misses the pixel by more than
+    /// [`MAX_INVERSION_RESIDUAL_PX`]).
+    #[inline]
+    pub fn ray(&self, pixel: Pixel) -> Result<(f64, f64), DeprojectError> {
+        let k = &self.intrinsics;
+        let (x0, y0) = ((pixel.u - k.ppx) / k.fx, (pixel.v - k.ppy) / k.fy);
+        if self.distortion == Distortion::None {
+            return Ok((x0, y0));
+        }
+        let (x, y) = self.distortion.undistort(x0, y0);
+        let (xd, yd) = self.distortion.distort(x, y);
+        let residual_px = ((xd - x0) * k.fx).hypot((yd - y0) * k.fy);
+        // Also rejects a NaN residual.
+        if residual_px.is_nan() || residual_px > MAX_INVERSION_RESIDUAL_PX {
+            return Err(DeprojectError::NotInvertible {
+                u: pixel.u,
+                v: pixel.v,
+                model: self.distortion.name(),
+                residual_px,
+            });
+        }
+        Ok((x, y))
+    }
+
+    /// Deprojects with the chosen method (see [`Method`]).
+    pub fn deproject_with(
+        &self,
+        method: Method,
+        pixel: Pixel,
+        depth_m: f64,
+    ) -> Result<Point3<Camera>, DeprojectError> {
+        match method {
+            Method::Pinhole => self.deproject(pixel, depth_m),
+            Method::PaperFov => {
+                self.check_pixel(pixel)?;
+                check_depth(depth_m)?;
+                Ok(deproject_paper_fov(
+                    &self.intrinsics,
+                    &self.fov(),
+                    pixel,
+                    depth_m,
+                ))
+            }
+        }
+    }
+
+    /// The pixel where a camera-frame point appears, as librealsense's
+    /// `rs2_project_point_to_pixel`. The pixel may lie outside the image.
+    pub fn project<F: Frame + IsCamera>(&self, point: &Point3<F>) -> Result<Pixel, DeprojectError> {
+        let (x, y, z) = (point.x(), point.y(), point.z());
+        if !point.is_finite() {
+            return Err(DeprojectError::PointNotFinite { x, y, z });
+        }
+        if z <= 0.0 {
+            return Err(DeprojectError::PointBehindCamera { z });
+        }
+        let (xd, yd) = self.distortion.distort(x / z, y / z);
+        let k = &self.intrinsics;
+        Ok(Pixel::new(xd * k.fx + k.ppx, yd * k.fy + k.ppy))
+    }
+}
+
+/// Frames that are the optical frame of some camera (the depth camera or the scene camera).
+pub trait IsCamera {}
+impl IsCamera for Camera {}
+impl IsCamera for super::frames::Scene {}
+
+/// Checks a depth value: finite, not negative, not zero (no data).
+pub fn check_depth(depth_m: f64) -> Result<(), DeprojectError> {
+    if !(depth_m.is_finite() && depth_m >= 0.0) {
+        return Err(DeprojectError::BadDepth { depth_m });
+    }
+    if depth_m == 0.0 {
+        return Err(DeprojectError::NoDepth);
+    }
+    Ok(())
+}
