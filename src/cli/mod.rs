@@ -1,6 +1,8 @@
 //! The subcommands. Each lives in its own file and returns the process exit code:
 //! 0 success, 1 verification failure, 2 syntax, schema or I/O error.
 
+mod deproject;
+
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -14,9 +16,14 @@ pub struct Cli {
 }
 
 #[derive(Subcommand, Debug)]
-enum Command {}
+enum Command {
+    /// Deproject `u,v,depth` CSV rows on stdin to `x,y,z` camera-frame points on stdout.
+    Deproject(deproject::DeprojectArgs),
+}
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> ExitCode {
-    match cli.command {}
+    match cli.command {
+        Command::Deproject(args) => deproject::run(args),
+    }
 }
