@@ -3,8 +3,13 @@
 //! Pure functions and small state machines over timestamped samples. Uses only plain value
 //! types from `catalog` (class ids, affordance sets); never `grammar` or `machine`.
 
+pub mod calibration;
 pub mod camera;
+pub mod depth;
 pub mod frames;
+pub mod gaze3d;
+pub mod head_pose;
+pub mod mapping;
 pub mod observation;
 
 pub use observation::{GazedObject, Observation, Region};
