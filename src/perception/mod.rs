@@ -3,6 +3,7 @@
 //! Pure functions and small state machines over timestamped samples. Uses only plain value
 //! types from `catalog` (class ids, affordance sets); never `grammar` or `machine`.
 
+pub mod accuracy;
 pub mod calibration;
 pub mod camera;
 pub mod depth;
@@ -11,5 +12,6 @@ pub mod gaze3d;
 pub mod head_pose;
 pub mod mapping;
 pub mod observation;
+pub mod stats;
 
 pub use observation::{GazedObject, Observation, Region};
