@@ -100,7 +100,7 @@ pub struct DepthWindow {
 impl DepthWindow {
     /// A k×k window (k odd, 1..=[`MAX_WINDOW`]) and the valid depth range in metres.
     pub fn new(size: usize, min_m: f64, max_m: f64) -> Result<Self, DepthError> {
-        if size % 2 == 0 || size > MAX_WINDOW {
+        if size.is_multiple_of(2) || size > MAX_WINDOW {
             return Err(DepthError::BadWindow { size });
         }
         if !(min_m.is_finite() && max_m.is_finite() && 0.0 <= min_m && min_m < max_m) {

@@ -130,10 +130,10 @@ impl HeadTrack {
         if !(time_s.is_finite() && sample.position_m.iter().all(|c| c.is_finite())) {
             return Err(PoseError::NotFinite { time_s });
         }
-        if let Some(&(previous_s, _)) = self.poses.back() {
-            if time_s <= previous_s {
-                return Err(PoseError::OutOfOrder { time_s, previous_s });
-            }
+        if let Some(&(previous_s, _)) = self.poses.back()
+            && time_s <= previous_s
+        {
+            return Err(PoseError::OutOfOrder { time_s, previous_s });
         }
         let pose = if sample.tracked {
             if !q.coords.iter().all(|c| c.is_finite()) {

@@ -75,13 +75,14 @@ impl ImageMap {
     /// The depth-image pixel for a scene-camera pixel.
     pub fn apply(&self, scene: Pixel) -> Result<Pixel, MappingError> {
         let p = self.matrix * NVector3::new(scene.u, scene.v, 1.0);
-        if !(p.z.abs() > f64::EPSILON * p.x.abs().max(p.y.abs())) {
+        let (u, v) = (p.x / p.z, p.y / p.z);
+        if !(u.is_finite() && v.is_finite()) {
             return Err(MappingError::AtInfinity {
                 u: scene.u,
                 v: scene.v,
             });
         }
-        Ok(Pixel::new(p.x / p.z, p.y / p.z))
+        Ok(Pixel::new(u, v))
     }
 
     /// Least-squares affine map from 3 or more (scene, depth) pixel pairs.
