@@ -1,7 +1,7 @@
 //! The per-user TCP offset (paper: the user looks at the palm of their hand while attached to
 //! the robot): offset = gaze point − TCP position, averaged over the samples after rejecting
 //! outliers (farther from the component-wise median than 3 scaled median absolute
-//! deviations, and at least 1 cm).
+//! deviations, and at least 1 cm); the kept offsets must agree within [`MAX_SPREAD_M`].
 
 use thiserror::Error;
 
@@ -11,6 +11,8 @@ use crate::perception::frames::{Base, Point3, Vector3};
 pub const MIN_INLIERS: usize = 5;
 /// The rejection radius never shrinks below this, metres (gaze noise is centimetres).
 const MIN_REJECTION_RADIUS_M: f64 = 0.01;
+/// The largest accepted RMS spread of the kept offsets, metres.
+pub const MAX_SPREAD_M: f64 = 0.05;
 /// MAD to standard deviation for normal data.
 const MAD_TO_SD: f64 = 1.4826;
 
@@ -26,6 +28,14 @@ pub enum TcpOffsetError {
         samples: usize,
         /// Samples kept.
         inliers: usize,
+    },
+    /// The kept offsets scatter too much to be one offset.
+    #[error(
+        "TCP offset samples scatter by {spread_m} m RMS (limit {MAX_SPREAD_M} m): the user was not looking steadily at their palm; record again"
+    )]
+    Inconsistent {
+        /// RMS spread of the kept offsets, metres.
+        spread_m: f64,
     },
     /// A coordinate is NaN or infinite.
     #[error("TCP offset sample {index} has a non-finite coordinate")]
@@ -104,6 +114,9 @@ pub fn calibrate_tcp_offset(
         .sum::<f64>()
         / n)
         .sqrt();
+    if spread > MAX_SPREAD_M {
+        return Err(TcpOffsetError::Inconsistent { spread_m: spread });
+    }
     Ok(TcpOffset {
         offset: Vector3::from_vector(mean),
         used: inliers.len(),
