@@ -88,7 +88,7 @@ fn bad_rows_are_reported_by_line_and_nothing_is_written() {
         "{err}"
     );
     assert!(
-        err.contains("stdin:3: depth -1 m is not a finite non-negative distance"),
+        err.contains("stdin:3: depth -1 m is not a distance between 0 and 1000 m"),
         "{err}"
     );
 }

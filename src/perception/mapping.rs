@@ -10,6 +10,8 @@ use thiserror::Error;
 use super::camera::{CameraModel, DeprojectError, Pixel};
 use super::frames::{Camera, Isometry, Point3, Scene};
 
+/// A bound on SVD iterations, so that no input can make it run forever.
+const MAX_SVD_ITERATIONS: usize = 1000;
 /// A smallest-to-largest singular value ratio below this means the points are degenerate.
 const DEGENERATE_RATIO: f64 = 1e-9;
 
@@ -103,7 +105,9 @@ impl ImageMap {
             let d = nd.apply(pairs[i].1);
             [d.u, d.v][j]
         });
-        let svd = a.svd(true, true);
+        let svd = a
+            .try_svd(true, true, f64::EPSILON, MAX_SVD_ITERATIONS)
+            .ok_or(MappingError::Degenerate { kind })?;
         if relative_singular_value(svd.singular_values.as_slice(), 0) < DEGENERATE_RATIO {
             return Err(MappingError::Degenerate { kind });
         }
@@ -147,7 +151,9 @@ impl ImageMap {
                 a[(2 * i + 1, j)] = r2[j];
             }
         }
-        let svd = a.svd(false, true);
+        let svd = a
+            .try_svd(false, true, f64::EPSILON, MAX_SVD_ITERATIONS)
+            .ok_or(MappingError::Degenerate { kind })?;
         let v_t = svd.v_t.ok_or(MappingError::Degenerate { kind })?;
         let sv = svd.singular_values.as_slice();
         let smallest = (0..sv.len())

@@ -112,10 +112,17 @@ pub fn summary(values: &[f64]) -> Result<Summary, StatsError> {
     check("a standard deviation", values, 2)?;
     let m = mean(values);
     let ss: f64 = values.iter().map(|v| (v - m).powi(2)).sum();
+    let sd = (ss / (values.len() - 1) as f64).sqrt();
+    if !(m.is_finite() && sd.is_finite()) {
+        return Err(StatsError::Undefined {
+            statistic: "a standard deviation",
+            reason: "the values are too large to compute with",
+        });
+    }
     Ok(Summary {
         n: values.len(),
         mean: m,
-        sd: (ss / (values.len() - 1) as f64).sqrt(),
+        sd,
     })
 }
 
@@ -167,7 +174,14 @@ pub fn normal_test(values: &[f64]) -> Result<NormalTest, StatsError> {
         statistic,
         reason: "no chi-squared distribution",
     })?;
-    Ok(NormalTest { k2, p: chi2.sf(k2) })
+    let p = chi2.sf(k2);
+    if !(k2.is_finite() && p.is_finite()) {
+        return Err(StatsError::Undefined {
+            statistic,
+            reason: "the values are too large to compute with",
+        });
+    }
+    Ok(NormalTest { k2, p })
 }
 
 /// One-way ANOVA across groups (as `scipy.stats.f_oneway`): at least two groups, each
@@ -209,6 +223,12 @@ pub fn one_way_anova(groups: &[Vec<f64>]) -> Result<Anova, StatsError> {
     }
     let (df_between, df_within) = (k - 1, total - k);
     let f = (between / df_between as f64) / (within / df_within as f64);
+    if !f.is_finite() {
+        return Err(StatsError::Undefined {
+            statistic,
+            reason: "the values are too large to compute with",
+        });
+    }
     let dist = FisherSnedecor::new(df_between as f64, df_within as f64).map_err(|_| {
         StatsError::Undefined {
             statistic,

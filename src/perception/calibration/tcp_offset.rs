@@ -114,7 +114,7 @@ pub fn calibrate_tcp_offset(
         .sum::<f64>()
         / n)
         .sqrt();
-    if spread > MAX_SPREAD_M {
+    if spread.is_nan() || spread > MAX_SPREAD_M {
         return Err(TcpOffsetError::Inconsistent { spread_m: spread });
     }
     Ok(TcpOffset {

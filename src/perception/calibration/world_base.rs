@@ -11,6 +11,9 @@ use crate::perception::frames::{Frame, Isometry, Point3};
 /// they are (nearly) collinear and a rotation about their line is not determined.
 const COLLINEAR_RATIO: f64 = 1e-6;
 
+/// A bound on SVD and eigen-decomposition iterations.
+const MAX_ITERATIONS: usize = 1000;
+
 /// Why a rigid fit cannot be made.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum RigidFitError {
@@ -26,6 +29,9 @@ pub enum RigidFitError {
         /// Index of the pair.
         index: usize,
     },
+    /// The coordinates are too large to compute with (not metres?).
+    #[error("the calibration coordinates are too large to fit: are they in metres?")]
+    Overflow,
     /// The points lie on a line (or coincide).
     #[error(
         "the calibration points are collinear or coincide (spread ratio {ratio:e}): move the robot to positions that span a plane or a volume"
@@ -68,14 +74,22 @@ pub fn fit_rigid<From: Frame, To: Frame>(
         h += da * db.transpose();
         spread += da * da.transpose();
     }
-    let sv = spread.symmetric_eigen().eigenvalues;
+    if !(h.iter().chain(spread.iter()).all(|c| c.is_finite())) {
+        return Err(RigidFitError::Overflow);
+    }
+    let sv = spread
+        .try_symmetric_eigen(f64::EPSILON, MAX_ITERATIONS)
+        .ok_or(RigidFitError::Overflow)?
+        .eigenvalues;
     let mut s: Vec<f64> = sv.iter().map(|e| e.max(0.0).sqrt()).collect();
     s.sort_by(|x, y| y.total_cmp(x));
     let ratio = if s[0] > 0.0 { s[1] / s[0] } else { 0.0 };
     if ratio.is_nan() || ratio < COLLINEAR_RATIO {
         return Err(RigidFitError::Degenerate { ratio });
     }
-    let svd = h.svd(true, true);
+    let svd = h
+        .try_svd(true, true, f64::EPSILON, MAX_ITERATIONS)
+        .ok_or(RigidFitError::Overflow)?;
     let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
         return Err(RigidFitError::Degenerate { ratio });
     };

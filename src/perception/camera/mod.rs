@@ -131,8 +131,8 @@ pub enum DeprojectError {
         /// Image height.
         height: u32,
     },
-    /// The depth is NaN, infinite or negative.
-    #[error("depth {depth_m} m is not a finite non-negative distance")]
+    /// The depth is NaN, infinite, negative or beyond [`MAX_DEPTH_M`].
+    #[error("depth {depth_m} m is not a distance between 0 and {MAX_DEPTH_M} m")]
     BadDepth {
         /// The depth given, metres.
         depth_m: f64,
@@ -159,6 +159,16 @@ pub enum DeprojectError {
     /// The point to project is not finite.
     #[error("point ({x}, {y}, {z}) is not finite")]
     PointNotFinite {
+        /// x, metres.
+        x: f64,
+        /// y, metres.
+        y: f64,
+        /// z, metres.
+        z: f64,
+    },
+    /// The point projects to no finite pixel (it is nearly in the camera's plane).
+    #[error("point ({x}, {y}, {z}) projects to no finite pixel")]
+    NoPixel {
         /// x, metres.
         x: f64,
         /// y, metres.
@@ -334,7 +344,11 @@ impl CameraModel {
         }
         let (xd, yd) = self.distortion.distort(x / z, y / z);
         let k = &self.intrinsics;
-        Ok(Pixel::new(xd * k.fx + k.ppx, yd * k.fy + k.ppy))
+        let pixel = Pixel::new(xd * k.fx + k.ppx, yd * k.fy + k.ppy);
+        if !(pixel.u.is_finite() && pixel.v.is_finite()) {
+            return Err(DeprojectError::NoPixel { x, y, z });
+        }
+        Ok(pixel)
     }
 }
 
@@ -343,9 +357,12 @@ pub trait IsCamera {}
 impl IsCamera for Camera {}
 impl IsCamera for super::frames::Scene {}
 
-/// Checks a depth value: finite, not negative, not zero (no data).
+/// The farthest depth accepted, metres (far beyond any depth sensor's range).
+pub const MAX_DEPTH_M: f64 = 1000.0;
+
+/// Checks a depth value: finite, not negative, not zero (no data), at most [`MAX_DEPTH_M`].
 pub fn check_depth(depth_m: f64) -> Result<(), DeprojectError> {
-    if !(depth_m.is_finite() && depth_m >= 0.0) {
+    if !(depth_m.is_finite() && (0.0..=MAX_DEPTH_M).contains(&depth_m)) {
         return Err(DeprojectError::BadDepth { depth_m });
     }
     if depth_m == 0.0 {
