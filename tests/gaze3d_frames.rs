@@ -1,7 +1,7 @@
 //! Head pose interpolation and its errors, and the whole chain: gaze pixel + depth image +
 //! head track -> a point in the robot base frame.
 
-use gazegrammar::perception::camera::{CameraModel, Distortion, Intrinsics, Method, Pixel};
+use gazegrammar::perception::camera::{CameraModel, Distortion, Intrinsics, Method};
 use gazegrammar::perception::depth::{DepthImage, DepthWindow};
 use gazegrammar::perception::frames::{Base, Camera, Head, Isometry, Point3, World};
 use gazegrammar::perception::gaze3d::{GazeError, GazeRig};
