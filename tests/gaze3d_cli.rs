@@ -36,7 +36,8 @@ fn deproject(args: &[&str], input: &str) -> Output {
 fn the_example_cameras_load() {
     let depth = load_camera(DEPTH.as_ref()).unwrap();
     assert_eq!(depth.intrinsics().fx, 645.0);
-    assert_eq!(*depth.distortion(), Distortion::BrownConrady([0.0; 5]));
+    // brown_conrady with zero coefficients is the same as none.
+    assert_eq!(*depth.distortion(), Distortion::None);
     assert!((depth.fov().horizontal_rad.to_degrees() - 87.0).abs() < 1e-12);
     let color = load_camera(COLOR.as_ref()).unwrap();
     assert_eq!(color.intrinsics().ppx, 640.0);

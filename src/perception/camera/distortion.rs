@@ -37,6 +37,16 @@ impl Distortion {
         }
     }
 
+    /// The same model, or `None` when every coefficient is zero (identical results, and
+    /// deprojection then skips the iterations).
+    pub fn simplified(self) -> Distortion {
+        if self.coefficients().iter().all(|&c| c == 0.0) {
+            Distortion::None
+        } else {
+            self
+        }
+    }
+
     /// The coefficients in file order (empty for `None`).
     pub fn coefficients(&self) -> &[f64] {
         match self {
@@ -100,8 +110,9 @@ impl Distortion {
                 let (mut x, mut y) = (x0, y0);
                 for _ in 0..BROWN_CONRADY_ITERATIONS {
                     let r2 = x * x + y * y;
-                    let icd = 1.0 / (1.0 + ((k3 * r2 + k2) * r2 + k1) * r2);
-                    let (xq, yq) = (x / icd, y / icd);
+                    let radial = 1.0 + ((k3 * r2 + k2) * r2 + k1) * r2;
+                    let icd = 1.0 / radial;
+                    let (xq, yq) = (x * radial, y * radial);
                     let dx = 2.0 * p1 * xq * yq + p2 * (r2 + 2.0 * xq * xq);
                     let dy = 2.0 * p2 * xq * yq + p1 * (r2 + 2.0 * yq * yq);
                     x = (x0 - dx) * icd;

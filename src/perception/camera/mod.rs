@@ -195,7 +195,8 @@ pub struct CameraModel {
 
 impl CameraModel {
     /// A camera model, checked: non-empty image, positive finite focal lengths, finite
-    /// principal point and coefficients.
+    /// principal point and coefficients. A model whose coefficients are all zero (as the
+    /// D435 reports for its depth stream) is stored as [`Distortion::None`].
     pub fn new(intrinsics: Intrinsics, distortion: Distortion) -> Result<Self, CameraModelError> {
         let Intrinsics {
             width,
@@ -226,7 +227,7 @@ impl CameraModel {
         }
         Ok(CameraModel {
             intrinsics,
-            distortion,
+            distortion: distortion.simplified(),
             fov: None,
         })
     }
