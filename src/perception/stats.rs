@@ -127,7 +127,8 @@ pub fn summary(values: &[f64]) -> Result<Summary, StatsError> {
 }
 
 /// D'Agostino's skewness test and Anscombe–Glynn's kurtosis test combined (as
-/// `scipy.stats.normaltest`); needs at least 8 values.
+/// `scipy.stats.normaltest`); needs at least 8 values. One deliberate difference: for a
+/// skewness of exactly 0 the skewness Z is 0 here, while scipy substitutes y = 1.
 pub fn normal_test(values: &[f64]) -> Result<NormalTest, StatsError> {
     let statistic = "the normality test";
     check(statistic, values, 8)?;

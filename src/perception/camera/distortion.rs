@@ -5,9 +5,9 @@
 
 /// Iterations of the fixed-point undistortion for the Brown-Conrady family (librealsense's).
 const BROWN_CONRADY_ITERATIONS: usize = 10;
-/// Newton steps of the Kannala-Brandt undistortion (librealsense's).
+/// Newton steps of the Kannala-Brandt undistortion (librealsense's count).
 const KANNALA_BRANDT_NEWTON_STEPS: usize = 4;
-/// librealsense's floor for radii and its Newton convergence test (`FLT_EPSILON`).
+/// librealsense's floor for radii (`FLT_EPSILON`).
 const FLT_EPSILON: f64 = f32::EPSILON as f64;
 
 /// A lens distortion model and its coefficients.
@@ -126,7 +126,9 @@ impl Distortion {
                 for _ in 0..KANNALA_BRANDT_NEWTON_STEPS {
                     let t2 = theta * theta;
                     let f = theta * (1.0 + t2 * (k1 + t2 * (k2 + t2 * (k3 + t2 * k4)))) - rd;
-                    if f.abs() < FLT_EPSILON {
+                    // librealsense stops at FLT_EPSILON; in double precision we go on
+                    // (quadratic convergence: the last step takes 1e-7 to 1e-14).
+                    if f.abs() < f64::EPSILON {
                         break;
                     }
                     let df =
