@@ -1,8 +1,12 @@
 //! Per gaze sample: deprojection + the camera -> head -> world -> base transforms (with and
 //! without head-pose interpolation), and the depth-window median.
 //! Run: `cargo bench --bench gaze3d -- --warm-up-time 1 --measurement-time 3`.
+//!
+//! Times are the benchmark thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`), not wall time:
+//! the development machine is shared, and under load wall time mostly measures waiting.
 
 use std::hint::black_box;
+use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gazegrammar::perception::camera::{CameraModel, Distortion, Intrinsics, Method, Pixel};
@@ -15,6 +19,27 @@ use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
 const BATCH: usize = 1024;
+
+/// The calling thread's CPU time.
+fn thread_cpu_time() -> Duration {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec; the clock id is a constant Linux knows.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+}
+
+/// Runs `body` `iters` times and returns the CPU time it took.
+fn cpu_timed(iters: u64, mut body: impl FnMut()) -> Duration {
+    let start = thread_cpu_time();
+    for _ in 0..iters {
+        body();
+    }
+    thread_cpu_time() - start
+}
 
 fn rig(distortion: Distortion, method: Method) -> GazeRig {
     let k = Intrinsics {
@@ -87,21 +112,25 @@ fn deprojection(c: &mut Criterion) {
     for (name, distortion, method) in cases {
         let rig = rig(distortion, method);
         group.bench_function(name, |b| {
-            b.iter(|| {
-                for &(pixel, depth, _) in &batch {
-                    let _ = black_box(rig.to_base(black_box(pixel), depth, &head));
-                }
+            b.iter_custom(|iters| {
+                cpu_timed(iters, || {
+                    for &(pixel, depth, _) in &batch {
+                        let _ = black_box(rig.to_base(black_box(pixel), depth, &head));
+                    }
+                })
             })
         });
     }
     let rig = rig(Distortion::None, Method::Pinhole);
     group.bench_function("pose slerp + pinhole none + transforms", |b| {
-        b.iter(|| {
-            for &(pixel, depth, t) in &batch {
-                if let Ok(head) = track.at(black_box(t)) {
-                    let _ = black_box(rig.to_base(pixel, depth, &head));
+        b.iter_custom(|iters| {
+            cpu_timed(iters, || {
+                for &(pixel, depth, t) in &batch {
+                    if let Ok(head) = track.at(black_box(t)) {
+                        let _ = black_box(rig.to_base(pixel, depth, &head));
+                    }
                 }
-            }
+            })
         })
     });
     group.finish();
@@ -126,10 +155,12 @@ fn depth_median(c: &mut Criterion) {
     for size in [5, 9] {
         let window = DepthWindow::new(size, 0.2, 10.0).unwrap();
         group.bench_function(format!("{size}x{size}"), |b| {
-            b.iter(|| {
-                for &(pixel, _, _) in &batch {
-                    let _ = black_box(image.depth_at(black_box(pixel), &window));
-                }
+            b.iter_custom(|iters| {
+                cpu_timed(iters, || {
+                    for &(pixel, _, _) in &batch {
+                        let _ = black_box(image.depth_at(black_box(pixel), &window));
+                    }
+                })
             })
         });
     }

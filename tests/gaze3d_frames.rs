@@ -163,6 +163,16 @@ fn the_chain_puts_a_seen_point_back_where_it_was() {
         .unwrap();
     // Within the depth quantisation (0.5 mm along the ray).
     assert!(got.distance(&target) < 1e-3, "{got:?} vs {target:?}");
+    // The same through the eye tracker's scene camera (half resolution, shifted by 4 px).
+    let scene_to_depth = gazegrammar::perception::mapping::ImageMap {
+        matrix: nalgebra::Matrix3::new(2.0, 0.0, 4.0, 0.0, 2.0, 0.0, 0.0, 0.0, 1.0),
+    };
+    let scene_pixel =
+        gazegrammar::perception::camera::Pixel::new((pixel.u - 4.0) / 2.0, pixel.v / 2.0);
+    let via_scene = rig
+        .gaze_point_from_scene(scene_pixel, &scene_to_depth, 10.01, &depth, &window, &track)
+        .unwrap();
+    assert!(via_scene.distance(&got) < 1e-12);
     // A sample after tracking stopped gives no point.
     assert!(matches!(
         rig.gaze_point(pixel, 11.0, &depth, &window, &track),

@@ -155,6 +155,20 @@ mod tests {
         assert_eq!(out, Ok("x,y,z\n0,0,2\n0.1,0,1\n".to_string()));
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+        /// Any input: no panic; either one output row per data row, or one error per bad row.
+        #[test]
+        fn any_input_converts_or_reports(text in "(([-0-9.eE]{0,6}|nan|inf|x)(,[-0-9.eE]{0,6}){0,3}\\n){0,8}") {
+            let data_rows = text.lines().filter(|l| !l.trim().is_empty()).count();
+            match convert(&camera(), Method::Pinhole, text.as_bytes()) {
+                Ok(out) => proptest::prop_assert_eq!(out.lines().count(), data_rows),
+                Err(errors) => proptest::prop_assert!(!errors.is_empty() && errors.len() <= data_rows),
+            }
+        }
+    }
+
     #[test]
     fn reports_every_bad_row_with_its_line() {
         let out = convert(

@@ -8,6 +8,7 @@ use super::camera::{CameraModel, DeprojectError, Method, Pixel};
 use super::depth::{DepthError, DepthImage, DepthWindow};
 use super::frames::{Base, Camera, Head, Isometry, Point3, World};
 use super::head_pose::{HeadTrack, PoseError};
+use super::mapping::{ImageMap, MappingError};
 
 /// Why a gaze sample gives no 3D point.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -21,6 +22,9 @@ pub enum GazeError {
     /// No usable head pose at the sample's time.
     #[error(transparent)]
     Pose(#[from] PoseError),
+    /// The scene-camera pixel cannot be mapped to the depth image.
+    #[error(transparent)]
+    Mapping(#[from] MappingError),
 }
 
 /// The fixed parts of the chain: the depth camera's model and where it sits.
@@ -63,5 +67,20 @@ impl GazeRig {
         let depth_m = depth.depth_at(pixel, window)?;
         let head_to_world = head.at(time_s)?;
         self.to_base(pixel, depth_m, &head_to_world)
+    }
+
+    /// [`GazeRig::gaze_point`] for a pixel of the eye tracker's scene camera, mapped to the
+    /// depth image with the calibrated `scene_to_depth` map.
+    pub fn gaze_point_from_scene(
+        &self,
+        scene_pixel: Pixel,
+        scene_to_depth: &ImageMap,
+        time_s: f64,
+        depth: &DepthImage<'_>,
+        window: &DepthWindow,
+        head: &HeadTrack,
+    ) -> Result<Point3<Base>, GazeError> {
+        let pixel = scene_to_depth.apply(scene_pixel)?;
+        self.gaze_point(pixel, time_s, depth, window, head)
     }
 }

@@ -1,7 +1,9 @@
 //! The eye tracker's scene-camera pixel mapped to the depth image. For a fixed rig the map
 //! between the two images is calibrated from point pairs, as in the paper's 3-point
 //! calibration: an affine map from 3 or more pairs, a homography from 4 or more (exact for a
-//! plane, such as the calibration board), with the RMS residual. With both cameras' models
+//! plane, such as the calibration board), with the RMS residual (which is 0 by construction
+//! at the minimum count: record one pair more to see how well the map fits). With both
+//! cameras' models
 //! and the extrinsics, [`RigMapping`] maps a pixel for an assumed distance instead.
 
 use nalgebra::{DMatrix, Matrix3, Vector3 as NVector3};

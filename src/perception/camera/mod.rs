@@ -298,14 +298,14 @@ impl CameraModel {
         }
         let (x, y) = self.distortion.undistort(x0, y0);
         let (xd, yd) = self.distortion.distort(x, y);
-        let residual_px = ((xd - x0) * k.fx).hypot((yd - y0) * k.fy);
+        let residual2 = ((xd - x0) * k.fx).powi(2) + ((yd - y0) * k.fy).powi(2);
         // Also rejects a NaN residual.
-        if residual_px.is_nan() || residual_px > MAX_INVERSION_RESIDUAL_PX {
+        if residual2.is_nan() || residual2 > MAX_INVERSION_RESIDUAL_PX * MAX_INVERSION_RESIDUAL_PX {
             return Err(DeprojectError::NotInvertible {
                 u: pixel.u,
                 v: pixel.v,
                 model: self.distortion.name(),
-                residual_px,
+                residual_px: residual2.sqrt(),
             });
         }
         Ok((x, y))
