@@ -7,6 +7,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod ursim;
+
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
 #[derive(Parser, Debug)]
 #[command(name = "gazegrammar", version, about, long_about = None)]
@@ -19,11 +21,14 @@ pub struct Cli {
 enum Command {
     /// Deproject `u,v,depth` CSV rows on stdin to `x,y,z` camera-frame points on stdout.
     Deproject(deproject::DeprojectArgs),
+    /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
+    Ursim(ursim::UrsimArgs),
 }
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Deproject(args) => deproject::run(args),
+        Command::Ursim(args) => ursim::run(args),
     }
 }

@@ -9,6 +9,8 @@ pub mod camera;
 pub mod depth;
 pub mod frames;
 pub mod gaze3d;
+pub mod grasp;
+pub mod grasp_classifier;
 pub mod head_pose;
 pub mod mapping;
 pub mod observation;
