@@ -121,6 +121,23 @@ fn deprojection(c: &mut Criterion) {
             })
         });
     }
+    let ibc = rig(
+        Distortion::InverseBrownConrady([0.05, -0.02, 0.001, 0.001, 0.003]),
+        Method::Pinhole,
+    );
+    let pairs: Vec<(Pixel, f64)> = batch.iter().map(|&(p, d, _)| (p, d)).collect();
+    let mut points = Vec::with_capacity(BATCH);
+    group.bench_function("inverse brown-conrady batch (4 lanes) + transforms", |b| {
+        b.iter_custom(|iters| {
+            cpu_timed(iters, || {
+                points.clear();
+                ibc.camera.deproject_batch(black_box(&pairs), &mut points);
+                for p in points.iter().flatten() {
+                    black_box(ibc.world_to_base * (head * (ibc.camera_to_head * *p)));
+                }
+            })
+        })
+    });
     let rig = rig(Distortion::None, Method::Pinhole);
     group.bench_function("pose slerp + pinhole none + transforms", |b| {
         b.iter_custom(|iters| {

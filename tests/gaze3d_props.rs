@@ -91,6 +91,22 @@ proptest! {
     }
 
     #[test]
+    fn batch_deprojection_equals_one_by_one(
+        camera in camera(),
+        samples in prop::collection::vec((any_f64(), any_f64(), any_f64()), 0..11),
+        inside in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, 0.1..10.0f64), 0..11)
+    ) {
+        let k = *camera.intrinsics();
+        let mut all: Vec<(Pixel, f64)> = samples.iter().map(|&(u, v, d)| (Pixel::new(u, v), d)).collect();
+        all.extend(inside.iter().map(|&(a, b, d)| (Pixel::new(a * k.width as f64 - 0.5, b * k.height as f64 - 0.5), d)));
+        let mut batch = Vec::new();
+        camera.deproject_batch(&all, &mut batch);
+        let single: Vec<_> = all.iter().map(|&(p, d)| camera.deproject(p, d)).collect();
+        // Compared as text: errors may carry NaN, which is never == itself.
+        prop_assert_eq!(format!("{batch:?}"), format!("{single:?}"));
+    }
+
+    #[test]
     fn projection_gives_a_finite_pixel_or_a_typed_error(
         camera in camera(), x in any_f64(), y in any_f64(), z in any_f64()
     ) {

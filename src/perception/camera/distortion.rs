@@ -92,58 +92,83 @@ impl Distortion {
     /// librealsense's iteration counts.
     #[inline]
     pub fn undistort(&self, x0: f64, y0: f64) -> (f64, f64) {
+        let ([x], [y]) = self.undistort_lanes([x0], [y0]);
+        (x, y)
+    }
+
+    /// [`Distortion::undistort`] on `N` independent points at once: the iterations of the
+    /// Brown-Conrady family run lane by lane, which the compiler turns into SIMD.
+    #[inline]
+    pub fn undistort_lanes<const N: usize>(
+        &self,
+        x0: [f64; N],
+        y0: [f64; N],
+    ) -> ([f64; N], [f64; N]) {
         match *self {
             Distortion::None => (x0, y0),
             Distortion::BrownConrady([k1, k2, p1, p2, k3]) => {
                 let (mut x, mut y) = (x0, y0);
                 for _ in 0..BROWN_CONRADY_ITERATIONS {
-                    let r2 = x * x + y * y;
-                    let icd = 1.0 / (1.0 + ((k3 * r2 + k2) * r2 + k1) * r2);
-                    let dx = 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
-                    let dy = 2.0 * p2 * x * y + p1 * (r2 + 2.0 * y * y);
-                    x = (x0 - dx) * icd;
-                    y = (y0 - dy) * icd;
+                    for i in 0..N {
+                        let r2 = x[i] * x[i] + y[i] * y[i];
+                        let icd = 1.0 / (1.0 + ((k3 * r2 + k2) * r2 + k1) * r2);
+                        let dx = 2.0 * p1 * x[i] * y[i] + p2 * (r2 + 2.0 * x[i] * x[i]);
+                        let dy = 2.0 * p2 * x[i] * y[i] + p1 * (r2 + 2.0 * y[i] * y[i]);
+                        x[i] = (x0[i] - dx) * icd;
+                        y[i] = (y0[i] - dy) * icd;
+                    }
                 }
                 (x, y)
             }
             Distortion::InverseBrownConrady([k1, k2, p1, p2, k3]) => {
                 let (mut x, mut y) = (x0, y0);
                 for _ in 0..BROWN_CONRADY_ITERATIONS {
-                    let r2 = x * x + y * y;
-                    let radial = 1.0 + ((k3 * r2 + k2) * r2 + k1) * r2;
-                    let icd = 1.0 / radial;
-                    let (xq, yq) = (x * radial, y * radial);
-                    let dx = 2.0 * p1 * xq * yq + p2 * (r2 + 2.0 * xq * xq);
-                    let dy = 2.0 * p2 * xq * yq + p1 * (r2 + 2.0 * yq * yq);
-                    x = (x0 - dx) * icd;
-                    y = (y0 - dy) * icd;
+                    for i in 0..N {
+                        let r2 = x[i] * x[i] + y[i] * y[i];
+                        let radial = 1.0 + ((k3 * r2 + k2) * r2 + k1) * r2;
+                        let icd = 1.0 / radial;
+                        let (xq, yq) = (x[i] * radial, y[i] * radial);
+                        let dx = 2.0 * p1 * xq * yq + p2 * (r2 + 2.0 * xq * xq);
+                        let dy = 2.0 * p2 * xq * yq + p1 * (r2 + 2.0 * yq * yq);
+                        x[i] = (x0[i] - dx) * icd;
+                        y[i] = (y0[i] - dy) * icd;
+                    }
                 }
                 (x, y)
             }
-            Distortion::KannalaBrandt4([k1, k2, k3, k4]) => {
-                let rd = (x0 * x0 + y0 * y0).sqrt().max(FLT_EPSILON);
-                let mut theta = rd;
-                for _ in 0..KANNALA_BRANDT_NEWTON_STEPS {
-                    let t2 = theta * theta;
-                    let f = theta * (1.0 + t2 * (k1 + t2 * (k2 + t2 * (k3 + t2 * k4)))) - rd;
-                    // librealsense stops at FLT_EPSILON; in double precision we go on
-                    // (quadratic convergence: the last step takes 1e-7 to 1e-14).
-                    if f.abs() < f64::EPSILON {
-                        break;
-                    }
-                    let df =
-                        1.0 + t2 * (3.0 * k1 + t2 * (5.0 * k2 + t2 * (7.0 * k3 + 9.0 * t2 * k4)));
-                    theta -= f / df;
+            Distortion::KannalaBrandt4(k) => {
+                let (mut x, mut y) = (x0, y0);
+                for i in 0..N {
+                    (x[i], y[i]) = undistort_kannala_brandt4(k, x0[i], y0[i]);
                 }
-                // Past 90° there is no ray with positive depth: NaN, caught by the caller.
-                if !(0.0..std::f64::consts::FRAC_PI_2).contains(&theta) {
-                    return (f64::NAN, f64::NAN);
-                }
-                let r = theta.tan();
-                (x0 * r / rd, y0 * r / rd)
+                (x, y)
             }
         }
     }
+}
+
+/// Kannala-Brandt 4 inversion: Newton's method on `θ (1 + k1 θ² + ...) = r_d`.
+#[inline]
+fn undistort_kannala_brandt4([k1, k2, k3, k4]: [f64; 4], x0: f64, y0: f64) -> (f64, f64) {
+    let rd = (x0 * x0 + y0 * y0).sqrt().max(FLT_EPSILON);
+    let mut theta = rd;
+    for _ in 0..KANNALA_BRANDT_NEWTON_STEPS {
+        let t2 = theta * theta;
+        let f = theta * (1.0 + t2 * (k1 + t2 * (k2 + t2 * (k3 + t2 * k4)))) - rd;
+        // librealsense stops at FLT_EPSILON; in double precision we go on
+        // (quadratic convergence: the last step takes 1e-7 to 1e-14).
+        if f.abs() < f64::EPSILON {
+            break;
+        }
+        let df = 1.0 + t2 * (3.0 * k1 + t2 * (5.0 * k2 + t2 * (7.0 * k3 + 9.0 * t2 * k4)));
+        theta -= f / df;
+    }
+    // Past 90° there is no ray with positive depth: NaN, caught by the caller.
+    if !(0.0..std::f64::consts::FRAC_PI_2).contains(&theta) {
+        return (f64::NAN, f64::NAN);
+    }
+    let r = theta.tan();
+    (x0 * r / rd, y0 * r / rd)
 }
 
 #[cfg(test)]

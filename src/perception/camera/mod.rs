@@ -52,6 +52,9 @@ pub struct Intrinsics {
 /// that deprojection accepts.
 pub const MAX_INVERSION_RESIDUAL_PX: f64 = 1e-3;
 
+/// How many samples [`CameraModel::deproject_batch`] computes together.
+pub const BATCH_LANES: usize = 4;
+
 /// Which deprojection to use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Method {
@@ -291,24 +294,67 @@ impl CameraModel {
     /// [`MAX_INVERSION_RESIDUAL_PX`]).
     #[inline]
     pub fn ray(&self, pixel: Pixel) -> Result<(f64, f64), DeprojectError> {
+        let [ray] = self.rays([pixel]);
+        ray
+    }
+
+    /// [`CameraModel::ray`] for `N` checked pixels at once (the undistortion runs in lanes).
+    #[inline]
+    pub fn rays<const N: usize>(
+        &self,
+        pixels: [Pixel; N],
+    ) -> [Result<(f64, f64), DeprojectError>; N] {
         let k = &self.intrinsics;
-        let (x0, y0) = ((pixel.u - k.ppx) / k.fx, (pixel.v - k.ppy) / k.fy);
+        let x0 = pixels.map(|p| (p.u - k.ppx) / k.fx);
+        let y0 = pixels.map(|p| (p.v - k.ppy) / k.fy);
         if self.distortion == Distortion::None {
-            return Ok((x0, y0));
+            return std::array::from_fn(|i| Ok((x0[i], y0[i])));
         }
-        let (x, y) = self.distortion.undistort(x0, y0);
-        let (xd, yd) = self.distortion.distort(x, y);
-        let residual2 = ((xd - x0) * k.fx).powi(2) + ((yd - y0) * k.fy).powi(2);
-        // Also rejects a NaN residual.
-        if residual2.is_nan() || residual2 > MAX_INVERSION_RESIDUAL_PX * MAX_INVERSION_RESIDUAL_PX {
-            return Err(DeprojectError::NotInvertible {
-                u: pixel.u,
-                v: pixel.v,
-                model: self.distortion.name(),
-                residual_px: residual2.sqrt(),
+        let (x, y) = self.distortion.undistort_lanes(x0, y0);
+        std::array::from_fn(|i| {
+            let (xd, yd) = self.distortion.distort(x[i], y[i]);
+            let residual2 = ((xd - x0[i]) * k.fx).powi(2) + ((yd - y0[i]) * k.fy).powi(2);
+            // Also rejects a NaN residual.
+            if residual2.is_nan()
+                || residual2 > MAX_INVERSION_RESIDUAL_PX * MAX_INVERSION_RESIDUAL_PX
+            {
+                return Err(DeprojectError::NotInvertible {
+                    u: pixels[i].u,
+                    v: pixels[i].v,
+                    model: self.distortion.name(),
+                    residual_px: residual2.sqrt(),
+                });
+            }
+            Ok((x[i], y[i]))
+        })
+    }
+
+    /// [`CameraModel::deproject`] for many (pixel, depth z) samples, appended to `out` in
+    /// order; the same results, computed [`BATCH_LANES`] at a time.
+    pub fn deproject_batch(
+        &self,
+        samples: &[(Pixel, f64)],
+        out: &mut Vec<Result<Point3<Camera>, DeprojectError>>,
+    ) {
+        let k = &self.intrinsics;
+        let mut chunks = samples.chunks_exact(BATCH_LANES);
+        for chunk in &mut chunks {
+            let checked: [Result<(), DeprojectError>; BATCH_LANES] = std::array::from_fn(|i| {
+                self.check_pixel(chunk[i].0)
+                    .and_then(|_| check_depth(chunk[i].1))
             });
+            // A rejected sample is computed at the principal point and then dropped.
+            let pixels: [Pixel; BATCH_LANES] = std::array::from_fn(|i| match checked[i] {
+                Ok(()) => chunk[i].0,
+                Err(_) => Pixel::new(k.ppx, k.ppy),
+            });
+            for ((checked, ray), &(_, z)) in checked.into_iter().zip(self.rays(pixels)).zip(chunk) {
+                out.push(checked.and(ray).map(|(x, y)| Point3::new(z * x, z * y, z)));
+            }
         }
-        Ok((x, y))
+        for &(pixel, z) in chunks.remainder() {
+            out.push(self.deproject(pixel, z));
+        }
     }
 
     /// Deprojects with the chosen method (see [`Method`]).
