@@ -349,6 +349,11 @@ impl MessageAssembler {
             Some(std::mem::take(&mut self.parts))
         }
     }
+
+    /// True when some frames of a message arrived but not its last one.
+    pub fn is_partial(&self) -> bool {
+        !self.parts.is_empty()
+    }
 }
 
 #[cfg(test)]

@@ -22,9 +22,12 @@ pub enum ZmtpIoError {
     /// The socket failed or the peer closed it.
     #[error("connection: {0}")]
     Io(#[from] io::Error),
-    /// The peer closed the connection (mid-message if frames were pending).
+    /// The peer closed the connection between messages.
     #[error("the peer closed the connection")]
     Closed,
+    /// The peer closed the connection in the middle of a frame or a message.
+    #[error("the peer closed the connection in the middle of a message")]
+    Truncated,
     /// Nothing complete arrived within the read timeout; the connection is still usable.
     #[error("timed out waiting for the peer")]
     Timeout,
@@ -127,7 +130,13 @@ impl ZmtpSocket {
             }
             let n = self.stream.read(&mut buf).map_err(read_error)?;
             if n == 0 {
-                return Err(ZmtpIoError::Closed);
+                return Err(
+                    if self.decoder.pending() > 0 || self.assembler.is_partial() {
+                        ZmtpIoError::Truncated
+                    } else {
+                        ZmtpIoError::Closed
+                    },
+                );
             }
             self.decoder.push(&buf[..n]);
         }
