@@ -100,6 +100,16 @@ impl RegionLayout {
         })
     }
 
+    /// Where the left band ends, as a fraction of the box width.
+    pub fn left_end(&self) -> f64 {
+        self.left_end
+    }
+
+    /// Where the right band starts, as a fraction of the box width.
+    pub fn right_start(&self) -> f64 {
+        self.right_start
+    }
+
     /// The region that signals an intent.
     pub fn intent(&self) -> Region {
         self.intent
