@@ -58,7 +58,7 @@ pub enum TraceError {
     /// One record is malformed; it was skipped.
     #[error("line {line}: {reason}")]
     Record {
-        /// 1-based line number.
+        /// 1-based line number (for CSV, the record's number with the header as line 1).
         line: u64,
         /// What is wrong with it.
         reason: String,
@@ -163,7 +163,7 @@ impl<R: BufRead> TraceSource<R> {
                 if !reader.read_record(record).map_err(csv_error)? {
                     return Ok(None);
                 }
-                let line = record.position().map_or(0, |p| p.line());
+                let line = record.position().map_or(0, csv_line);
                 let parsed = record.deserialize(Some(headers)).map_err(csv_error)?;
                 Ok(Some((line, parsed)))
             }
@@ -193,8 +193,15 @@ impl<R: BufRead> TraceSource<R> {
     }
 }
 
+/// The 1-based line of a CSV record, counting the header as line 1. The csv crate's own line
+/// count lags by one on CRLF files (as Python's csv module writes them), so the record number
+/// is used; it is the line number unless the file has blank lines or quoted line breaks.
+fn csv_line(position: &csv::Position) -> u64 {
+    position.record() + 1
+}
+
 fn csv_error(e: csv::Error) -> TraceError {
-    let line = e.position().map_or(0, |p| p.line());
+    let line = e.position().map_or(0, csv_line);
     let reason = e.to_string();
     match e.into_kind() {
         csv::ErrorKind::Io(io) => TraceError::Io(io),
