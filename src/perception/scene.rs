@@ -27,9 +27,10 @@ impl ScenePixel {
         self.x_px.is_finite() && self.y_px.is_finite()
     }
 
-    /// Euclidean distance to another point, pixels.
+    /// Euclidean distance to another point, pixels (infinite past about 1e154 px).
     pub fn distance(&self, other: ScenePixel) -> f64 {
-        (self.x_px - other.x_px).hypot(self.y_px - other.y_px)
+        let (dx, dy) = (self.x_px - other.x_px, self.y_px - other.y_px);
+        (dx * dx + dy * dy).sqrt()
     }
 }
 
@@ -132,10 +133,11 @@ impl PixelBox {
 
     /// True when `p` lies in the box grown by `margin_px` on every side (edges included).
     pub fn contains_with_margin(&self, p: ScenePixel, margin_px: f64) -> bool {
-        p.x_px >= self.x_min_px - margin_px
-            && p.x_px <= self.x_max_px + margin_px
-            && p.y_px >= self.y_min_px - margin_px
-            && p.y_px <= self.y_max_px + margin_px
+        // Non-short-circuit `&`: four comparisons without branches, for the per-sample scan.
+        (p.x_px >= self.x_min_px - margin_px)
+            & (p.x_px <= self.x_max_px + margin_px)
+            & (p.y_px >= self.y_min_px - margin_px)
+            & (p.y_px <= self.y_max_px + margin_px)
     }
 
     /// True when `p` lies in the box (edges included).

@@ -64,8 +64,11 @@ pub struct Tracker {
     tracks: Vec<Track>,
     next_id: u64,
     last_time_s: Option<f64>,
-    /// Scratch: candidate (iou, track, detection) pairs, kept to avoid reallocating.
+    /// Scratch, kept to avoid reallocating: candidate (iou, track, detection) pairs and
+    /// which tracks and detections are matched.
     pairs: Vec<(f64, usize, usize)>,
+    track_taken: Vec<bool>,
+    detection_taken: Vec<bool>,
 }
 
 impl Tracker {
@@ -77,6 +80,8 @@ impl Tracker {
             next_id: 1,
             last_time_s: None,
             pairs: Vec::new(),
+            track_taken: Vec::new(),
+            detection_taken: Vec::new(),
         }
     }
 
@@ -117,16 +122,18 @@ impl Tracker {
             }
         }
         self.pairs
-            .sort_by(|a, b| b.0.total_cmp(&a.0).then((a.1, a.2).cmp(&(b.1, b.2))));
+            .sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then((a.1, a.2).cmp(&(b.1, b.2))));
 
-        let mut track_taken = vec![false; self.tracks.len()];
-        let mut detection_taken = vec![false; detections.len()];
+        self.track_taken.clear();
+        self.track_taken.resize(self.tracks.len(), false);
+        self.detection_taken.clear();
+        self.detection_taken.resize(detections.len(), false);
         for &(_, t, d) in &self.pairs {
-            if track_taken[t] || detection_taken[d] {
+            if self.track_taken[t] || self.detection_taken[d] {
                 continue;
             }
-            track_taken[t] = true;
-            detection_taken[d] = true;
+            self.track_taken[t] = true;
+            self.detection_taken[d] = true;
             self.tracks[t].bbox = detections[d].bbox;
             self.tracks[t].last_seen_s = time_s;
         }
@@ -135,7 +142,7 @@ impl Tracker {
         self.tracks
             .retain(|track| time_s - track.last_seen_s <= memory_s);
         for (d, det) in detections.iter().enumerate() {
-            if !detection_taken[d] {
+            if !self.detection_taken[d] {
                 self.tracks.push(Track {
                     id: self.next_id,
                     class: det.class,
