@@ -8,6 +8,8 @@ pub mod detections;
 pub mod eyetracker;
 pub mod fixation;
 pub mod frames;
+pub mod grasp;
+pub mod grasp_classifier;
 pub mod intent;
 pub mod observation;
 pub mod observer;
