@@ -393,3 +393,16 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// Any text is a configuration or a located error, never a panic; a configuration that
+    /// loads also builds an observer.
+    #[test]
+    fn any_configuration_text_loads_or_is_refused(text in "(context|intent|dwell|samples|duration_s|margin_px|regions|left_end|right_start|fixation|model|uniform|[:{}, \\n0-9.-]){0,40}") {
+        if let Ok(config) = ObserverConfig::from_yaml(&text, std::path::Path::new("session.yaml")) {
+            prop_assert!(Observer::new(&config, labels()).is_ok());
+        }
+    }
+}

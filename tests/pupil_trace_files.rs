@@ -77,3 +77,78 @@ fn a_missing_file_or_unknown_extension_is_a_clear_error() {
     let unknown = TraceSource::open(std::path::Path::new("trace.txt"));
     assert!(matches!(unknown, Err(TraceError::UnknownFormat(_))));
 }
+
+mod parsing_any_input {
+    use gazegrammar::perception::eyetracker::trace::{TraceFormat, TraceSource};
+    use gazegrammar::perception::eyetracker::{GazeSource, SourceError};
+    use proptest::prelude::*;
+
+    /// Reads everything; every sample is well formed and strictly later than the one before,
+    /// and every error is a typed one. Bounded: each call consumes at least one line.
+    fn drain(bytes: &[u8], format: TraceFormat) -> Result<(), TestCaseError> {
+        let Ok(mut source) = TraceSource::new(bytes, format) else {
+            return Ok(());
+        };
+        let mut previous = f64::NEG_INFINITY;
+        for _ in 0..=bytes.len() + 1 {
+            match source.next_sample() {
+                Ok(Some(s)) => {
+                    prop_assert!(s.is_well_formed());
+                    prop_assert!(s.time_s > previous);
+                    previous = s.time_s;
+                }
+                Ok(None) => return Ok(()),
+                Err(e) if e.is_recoverable() => {}
+                Err(_) => return Ok(()),
+            }
+        }
+        prop_assert!(false, "the source did not end");
+        Ok(())
+    }
+
+    /// Lines that look like trace records, with garbage mixed in.
+    fn lines() -> impl Strategy<Value = String> {
+        let field = prop_oneof![
+            "-?[0-9]{1,3}(\\.[0-9]{0,3})?",
+            Just("nan".to_string()),
+            Just("inf".to_string()),
+            Just("".to_string()),
+            "\\PC{0,4}",
+        ];
+        prop::collection::vec(prop::collection::vec(field, 0..6), 0..12).prop_map(|rows| {
+            let mut text = String::from("time_s,x_px,y_px,confidence\n");
+            for row in rows {
+                text.push_str(&row.join(","));
+                text.push('\n');
+            }
+            text
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        #[test]
+        fn csv_traces_never_panic(text in lines()) {
+            drain(text.as_bytes(), TraceFormat::Csv)?;
+        }
+
+        #[test]
+        fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..256)) {
+            drain(&bytes, TraceFormat::Csv)?;
+            drain(&bytes, TraceFormat::JsonLines)?;
+        }
+
+        #[test]
+        fn json_lines_never_panic(values in prop::collection::vec(
+            (any::<f64>(), any::<f64>(), any::<f64>(), any::<f64>()), 0..10)) {
+            let text: String = values
+                .iter()
+                .map(|(t, x, y, c)| format!(
+                    "{{\"time_s\": {t:?}, \"x_px\": {x:?}, \"y_px\": {y:?}, \"confidence\": {c:?}}}\n"
+                ))
+                .collect();
+            drain(text.as_bytes(), TraceFormat::JsonLines)?;
+        }
+    }
+}

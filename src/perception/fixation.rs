@@ -89,12 +89,14 @@ impl IvtFilter {
         }
     }
 
-    /// Classifies the sample at `time_s` (strictly after the previous one) at `p`.
+    /// Classifies the sample at `time_s` at `p` by its velocity from the previous sample.
     ///
-    /// The first sample, and any sample not after the previous one, is a fixation.
+    /// The first sample is a fixation; a sample not after the previous one is a fixation and
+    /// is not remembered.
     pub fn classify(&mut self, time_s: f64, p: ScenePixel) -> EyeMovement {
         let movement = match self.previous {
-            Some((t0, p0)) if time_s > t0 => {
+            Some((t0, _)) if !(time_s > t0) => return EyeMovement::Fixation,
+            Some((t0, p0)) => {
                 let velocity_rad_s = self.pixel_angle.between(p0, p) / (time_s - t0);
                 // A NaN velocity (garbage camera model) is not a fixation.
                 if velocity_rad_s <= self.threshold_rad_s {
@@ -103,7 +105,7 @@ impl IvtFilter {
                     EyeMovement::Saccade
                 }
             }
-            _ => EyeMovement::Fixation,
+            None => EyeMovement::Fixation,
         };
         self.previous = Some((time_s, p));
         movement
@@ -157,6 +159,9 @@ mod tests {
         assert_eq!(at(0.05, 0.5), EyeMovement::Fixation);
         // Same displacement over a longer interval is slow again.
         assert_eq!(at(0.15, 20.0), EyeMovement::Fixation);
+        // A sample back in time is not remembered: the next velocity is from 0.15 s.
+        assert_eq!(at(0.10, 0.0), EyeMovement::Fixation);
+        assert_eq!(at(0.16, 2.0), EyeMovement::Fixation);
     }
 
     #[test]
