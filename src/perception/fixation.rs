@@ -4,6 +4,8 @@
 //! Angles between scene pixels come from the scene camera's model: a uniform angular
 //! resolution (degrees per pixel) or a pinhole (focal lengths and principal point, pixels).
 
+use std::cmp::Ordering;
+
 use serde::Deserialize;
 
 use super::scene::ScenePixel;
@@ -95,7 +97,9 @@ impl IvtFilter {
     /// is not remembered.
     pub fn classify(&mut self, time_s: f64, p: ScenePixel) -> EyeMovement {
         let movement = match self.previous {
-            Some((t0, _)) if !(time_s > t0) => return EyeMovement::Fixation,
+            Some((t0, _)) if time_s.partial_cmp(&t0) != Some(Ordering::Greater) => {
+                return EyeMovement::Fixation;
+            }
             Some((t0, p0)) => {
                 let velocity_rad_s = self.pixel_angle.between(p0, p) / (time_s - t0);
                 // A NaN velocity (garbage camera model) is not a fixation.
