@@ -1,4 +1,10 @@
 //! In-process simulated twins: a kinematic UR10 and a glove whose sensors respond to what the
 //! hand closes on. Deterministic; driven by `poll(now)`.
 
+pub mod arm;
+pub mod glove;
 pub mod kinematics;
+pub mod profile;
+
+pub use arm::{ArmCommand, SimArm, SimArmConfig};
+pub use glove::{GloveCommand, SimGlove, SimGloveConfig};

@@ -1,0 +1,268 @@
+//! The simulated glove: fingers that take time to close and open, and sensors that tell
+//! closing on an object (fingers stop early, tension and fingertip forces rise) from closing
+//! on nothing (fingers close fully, no fingertip force) and from slipping (the object leaves,
+//! the fingers close further, the forces fall). Deterministic: its sensor noise is seeded.
+
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+
+use crate::engine::{Glove, GloveError, GloveFault, GloveStatus};
+use crate::perception::grasp::{GloveReading, GraspState};
+
+/// The glove's physical constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimGloveConfig {
+    /// Time to close fully from open (and to open fully), seconds.
+    pub full_stroke_s: f64,
+    /// Tendon tension at full force on an object, newtons.
+    pub max_tension_n: f64,
+    /// Tendon tension when closed fully on nothing (the hand's own stiffness), newtons per
+    /// unit force level.
+    pub empty_tension_n: f64,
+    /// Fingertip forces at full force on an object, newtons (thumb, middle, ring).
+    pub max_fingertip_force_n: [f64; 3],
+    /// Motor voltage while the fingers move, volts.
+    pub moving_voltage_v: f64,
+    /// Motor voltage per newton of tendon tension while holding, volts.
+    pub holding_volts_per_n: f64,
+    /// Amplitude of the uniform sensor noise (newtons, volts).
+    pub noise: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl Default for SimGloveConfig {
+    fn default() -> Self {
+        SimGloveConfig {
+            full_stroke_s: 0.8,
+            max_tension_n: 40.0,
+            empty_tension_n: 6.0,
+            max_fingertip_force_n: [8.0, 6.0, 5.0],
+            moving_voltage_v: 6.0,
+            holding_volts_per_n: 0.12,
+            noise: 0.05,
+            seed: 1,
+        }
+    }
+}
+
+/// A command the simulated glove accepted, with the time it was given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GloveCommand {
+    /// `close` with a force level.
+    Close {
+        /// When.
+        time_s: f64,
+        /// Force level 0..=1.
+        force: f64,
+    },
+    /// `open`.
+    Open {
+        /// When.
+        time_s: f64,
+    },
+}
+
+/// The simulated glove.
+#[derive(Clone, Debug)]
+pub struct SimGlove {
+    config: SimGloveConfig,
+    rng: Pcg64,
+    /// Finger closure, 0 open .. 1 fully closed.
+    closure: f64,
+    /// Where the fingers are going, and with which force level (0 when opening).
+    target: f64,
+    force: f64,
+    /// Closure at which the fingers meet the object between them, if any.
+    object: Option<f64>,
+    time_s: f64,
+    fault: Option<GloveFault>,
+    status: GloveStatus,
+    reading: GloveReading,
+    commands: Vec<GloveCommand>,
+}
+
+impl SimGlove {
+    /// An open glove with nothing in the hand.
+    pub fn new(config: SimGloveConfig) -> Self {
+        SimGlove {
+            rng: Pcg64::seed_from_u64(config.seed),
+            config,
+            closure: 0.0,
+            target: 0.0,
+            force: 0.0,
+            object: None,
+            time_s: 0.0,
+            fault: None,
+            status: GloveStatus::Still,
+            reading: GloveReading {
+                time_s: 0.0,
+                tendon_tension: 0.0,
+                motor_voltage: 0.0,
+                fingertip_force: [0.0; 3],
+            },
+            commands: Vec::new(),
+        }
+    }
+
+    /// Puts an object between the fingers that they meet at `contact_closure` (0..1, smaller
+    /// for bigger objects), or takes it away (`None`). Taking it away from a closed hand is
+    /// a slip.
+    pub fn set_object(&mut self, contact_closure: Option<f64>) {
+        self.object = contact_closure.map(|c| c.clamp(0.05, 0.95));
+    }
+
+    /// True when an object is between the fingers.
+    pub fn has_object(&self) -> bool {
+        self.object.is_some()
+    }
+
+    /// What the hand really does (the simulator's ground truth, for tests).
+    pub fn truth(&self) -> GraspState {
+        if self.target == 0.0 && self.closure < 1e-9 {
+            GraspState::Open
+        } else if self.holding() {
+            GraspState::ClosedHolding
+        } else if self.target > 0.0 {
+            GraspState::ClosedEmpty
+        } else {
+            GraspState::Open
+        }
+    }
+
+    /// Forces a fault (an actuator failure, a lost connection).
+    pub fn inject_fault(&mut self, fault: GloveFault) {
+        self.fault = Some(fault);
+        self.status = GloveStatus::Fault(fault);
+    }
+
+    /// Every command accepted so far, in order.
+    pub fn commands(&self) -> &[GloveCommand] {
+        &self.commands
+    }
+
+    /// The fingers rest on the object.
+    fn holding(&self) -> bool {
+        self.object
+            .is_some_and(|c| self.target > 0.0 && (self.closure - c).abs() < 1e-9)
+    }
+
+    /// Where the fingers stop when closing: the object, or fully closed.
+    fn stop_closure(&self) -> f64 {
+        if self.target > 0.0 {
+            match self.object {
+                Some(c) if self.closure <= c + 1e-9 => c,
+                _ => 1.0,
+            }
+        } else {
+            0.0
+        }
+    }
+
+    fn noise(&mut self) -> f64 {
+        let a = self.config.noise;
+        if a > 0.0 {
+            self.rng.random_range(-a..a)
+        } else {
+            0.0
+        }
+    }
+}
+
+impl Glove for SimGlove {
+    fn close(&mut self, now_s: f64, force: f64) -> Result<(), GloveError> {
+        if let Some(f) = self.fault {
+            return Err(GloveError::Faulted(f));
+        }
+        if !(0.0..=1.0).contains(&force) {
+            return Err(GloveError::InvalidForce(force));
+        }
+        self.poll(now_s)?;
+        self.target = 1.0;
+        self.force = force;
+        self.commands.push(GloveCommand::Close {
+            time_s: now_s,
+            force,
+        });
+        Ok(())
+    }
+
+    fn open(&mut self, now_s: f64) -> Result<(), GloveError> {
+        if let Some(f) = self.fault {
+            return Err(GloveError::Faulted(f));
+        }
+        self.poll(now_s)?;
+        self.target = 0.0;
+        self.force = 0.0;
+        self.commands.push(GloveCommand::Open { time_s: now_s });
+        Ok(())
+    }
+
+    fn poll(&mut self, now_s: f64) -> Result<GloveStatus, GloveError> {
+        let dt = (now_s - self.time_s).max(0.0);
+        self.time_s = self.time_s.max(now_s);
+        if let Some(f) = self.fault {
+            return Ok(GloveStatus::Fault(f));
+        }
+        let goal = self.stop_closure();
+        let step = dt / self.config.full_stroke_s;
+        let moving = (goal - self.closure).abs() > 1e-9;
+        self.closure = if goal > self.closure {
+            (self.closure + step).min(goal)
+        } else {
+            (self.closure - step).max(goal)
+        };
+        let still = (goal - self.closure).abs() <= 1e-9;
+        self.status = if still {
+            GloveStatus::Still
+        } else {
+            GloveStatus::Moving
+        };
+        let (tension, forces) = if self.holding() {
+            let f = self.config.max_fingertip_force_n;
+            (
+                self.config.max_tension_n * self.force,
+                [f[0] * self.force, f[1] * self.force, f[2] * self.force],
+            )
+        } else if self.target > 0.0 {
+            // Closing on nothing: the hand's stiffness loads the tendon as it closes.
+            (
+                self.config.empty_tension_n * self.closure * self.force.max(0.2),
+                [0.0; 3],
+            )
+        } else {
+            (0.0, [0.0; 3])
+        };
+        let voltage = if moving {
+            self.config.moving_voltage_v
+        } else {
+            tension * self.config.holding_volts_per_n
+        };
+        let noise = [
+            self.noise(),
+            self.noise(),
+            self.noise(),
+            self.noise(),
+            self.noise(),
+        ];
+        self.reading = GloveReading {
+            time_s: self.time_s,
+            tendon_tension: (tension + noise[0]).max(0.0),
+            motor_voltage: (voltage + noise[1]).max(0.0),
+            fingertip_force: [
+                (forces[0] + noise[2]).max(0.0),
+                (forces[1] + noise[3]).max(0.0),
+                (forces[2] + noise[4]).max(0.0),
+            ],
+        };
+        Ok(self.status)
+    }
+
+    fn reading(&self) -> GloveReading {
+        self.reading
+    }
+
+    fn status(&self) -> GloveStatus {
+        self.status
+    }
+}
