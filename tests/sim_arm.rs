@@ -180,7 +180,11 @@ fn faults_latch_until_cleared() {
     let target = shifted(&start, 0.1, 0.0, 0.0);
     arm.move_linear(0.0, &target, &SLOW).unwrap();
     arm.poll(0.5).unwrap();
-    arm.inject_fault(ArmFault::ProtectiveStop);
+    arm.fault_line().trip(ArmFault::ProtectiveStop);
+    assert_eq!(
+        arm.poll(0.6).unwrap(),
+        ArmStatus::Fault(ArmFault::ProtectiveStop)
+    );
     let held = arm.pose();
     assert_eq!(
         arm.poll(2.0).unwrap(),

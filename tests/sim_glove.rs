@@ -27,7 +27,7 @@ fn run(glove: &mut SimGlove, from: f64, to: f64) -> GloveStatus {
 #[test]
 fn closing_on_an_object_stops_early_and_loads_the_fingertips() {
     let mut g = glove();
-    g.set_object(Some(0.5));
+    g.contents().set(Some(0.5));
     g.close(0.0, 0.8).unwrap();
     assert_eq!(g.poll(0.2).unwrap(), GloveStatus::Moving);
     assert!(g.reading().motor_voltage > 5.0);
@@ -56,11 +56,11 @@ fn closing_on_nothing_closes_fully_without_fingertip_force() {
 #[test]
 fn slipping_drops_the_forces_and_closes_the_fingers() {
     let mut g = glove();
-    g.set_object(Some(0.6));
+    g.contents().set(Some(0.6));
     g.close(0.0, 1.0).unwrap();
     run(&mut g, 0.0, 1.0);
     assert!(total_force(&g.reading()) > 15.0);
-    g.set_object(None);
+    g.contents().set(None);
     assert_eq!(g.poll(1.05).unwrap(), GloveStatus::Moving);
     assert!(total_force(&g.reading()) < 0.2);
     run(&mut g, 1.05, 2.0);
@@ -71,7 +71,7 @@ fn slipping_drops_the_forces_and_closes_the_fingers() {
 #[test]
 fn opening_releases_everything() {
     let mut g = glove();
-    g.set_object(Some(0.5));
+    g.contents().set(Some(0.5));
     g.close(0.0, 1.0).unwrap();
     run(&mut g, 0.0, 1.0);
     g.open(1.0).unwrap();
@@ -91,7 +91,8 @@ fn bad_force_levels_and_faults_are_errors() {
         Err(GloveError::InvalidForce(_))
     ));
     assert!(g.commands().is_empty());
-    g.inject_fault(GloveFault::ConnectionLost);
+    g.fault_line().trip(GloveFault::ConnectionLost);
+    g.poll(0.05).unwrap();
     assert_eq!(
         g.open(0.1),
         Err(GloveError::Faulted(GloveFault::ConnectionLost))
@@ -109,7 +110,7 @@ fn same_seed_same_readings() {
             seed,
             ..SimGloveConfig::default()
         });
-        g.set_object(Some(0.4));
+        g.contents().set(Some(0.4));
         g.close(0.0, 0.7).unwrap();
         (0..100)
             .map(|i| {

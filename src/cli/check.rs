@@ -230,7 +230,10 @@ fn summary(outcome: &Outcome, errors: usize, warnings: usize) -> String {
             parts.push(format!("{} verified", count(declared, "property")));
         }
         Some((declared, violated)) if violated > 0 => {
-            parts.push(format!("{violated} of {} violated", count(declared, "property")));
+            parts.push(format!(
+                "{violated} of {} violated",
+                count(declared, "property")
+            ));
         }
         _ => {}
     }

@@ -7,6 +7,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::Isometry3;
 
+use super::fault::FaultLine;
 use super::kinematics::{JointLimits, Joints, UR10, UR10_LIMITS, UrGeometry};
 use super::profile::Profile;
 use crate::engine::{
@@ -139,6 +140,7 @@ impl Motion {
 /// The simulated UR10.
 #[derive(Clone, Debug)]
 pub struct SimArm {
+    fault_line: FaultLine<ArmFault>,
     config: SimArmConfig,
     joints: Joints,
     pose: Pose,
@@ -153,6 +155,7 @@ impl SimArm {
     pub fn new(config: SimArmConfig) -> Self {
         let joints = config.initial_joints;
         SimArm {
+            fault_line: FaultLine::default(),
             pose: tcp_pose(&config, &joints),
             config,
             joints,
@@ -173,9 +176,13 @@ impl SimArm {
         &self.commands
     }
 
-    /// Forces a fault (a protective stop, a lost connection): the arm stops where it is and
-    /// refuses motion until `clear_fault`.
-    pub fn inject_fault(&mut self, fault: ArmFault) {
+    /// A handle to trip faults (a protective stop, a lost connection) from outside.
+    pub fn fault_line(&self) -> FaultLine<ArmFault> {
+        self.fault_line.clone()
+    }
+
+    /// Stops where it is and latches `fault` until `clear_fault`.
+    fn latch(&mut self, fault: ArmFault) {
         self.motion = None;
         self.status = ArmStatus::Fault(fault);
     }
@@ -365,6 +372,9 @@ impl Arm for SimArm {
 
     fn poll(&mut self, now_s: f64) -> Result<ArmStatus, ArmError> {
         self.time_s = self.time_s.max(now_s);
+        if let Some(fault) = self.fault_line.take() {
+            self.latch(fault);
+        }
         let Some(motion) = self.motion else {
             return Ok(self.status);
         };
@@ -375,12 +385,12 @@ impl Arm for SimArm {
                 self.pose = tcp_pose(&self.config, &joints);
             }
             Err(_) => {
-                self.inject_fault(ArmFault::Singularity);
+                self.latch(ArmFault::Singularity);
                 return Ok(self.status);
             }
         }
         if !self.config.limits.contains(&self.joints) {
-            self.inject_fault(ArmFault::JointLimit);
+            self.latch(ArmFault::JointLimit);
         } else if motion.done_at(self.time_s) {
             self.motion = None;
             self.status = ArmStatus::Steady;

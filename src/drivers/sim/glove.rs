@@ -3,9 +3,13 @@
 //! on nothing (fingers close fully, no fingertip force) and from slipping (the object leaves,
 //! the fingers close further, the forces fall). Deterministic: its sensor noise is seeded.
 
+use std::cell::Cell;
+use std::rc::Rc;
+
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
+use super::fault::FaultLine;
 use crate::engine::{Glove, GloveError, GloveFault, GloveStatus};
 use crate::perception::grasp::{GloveReading, GraspState};
 
@@ -63,6 +67,25 @@ pub enum GloveCommand {
     },
 }
 
+/// A handle on what is between the simulated glove's fingers, for the simulated world: the
+/// closure (0..1, smaller for bigger objects) at which the fingers meet an object, or `None`.
+/// Taking the object away from a closed hand is a slip.
+#[derive(Clone, Debug, Default)]
+pub struct HandContents(Rc<Cell<Option<f64>>>);
+
+impl HandContents {
+    /// Puts an object that the fingers meet at `contact_closure` between them, or takes it
+    /// away (`None`).
+    pub fn set(&self, contact_closure: Option<f64>) {
+        self.0.set(contact_closure.map(|c| c.clamp(0.05, 0.95)));
+    }
+
+    /// The contact closure of the object between the fingers, if any.
+    pub fn get(&self) -> Option<f64> {
+        self.0.get()
+    }
+}
+
 /// The simulated glove.
 #[derive(Clone, Debug)]
 pub struct SimGlove {
@@ -73,7 +96,10 @@ pub struct SimGlove {
     /// Where the fingers are going, and with which force level (0 when opening).
     target: f64,
     force: f64,
-    /// Closure at which the fingers meet the object between them, if any.
+    /// What is between the fingers.
+    contents: HandContents,
+    fault_line: FaultLine<GloveFault>,
+    /// The contents as of the last poll.
     object: Option<f64>,
     time_s: f64,
     fault: Option<GloveFault>,
@@ -91,6 +117,8 @@ impl SimGlove {
             closure: 0.0,
             target: 0.0,
             force: 0.0,
+            contents: HandContents::default(),
+            fault_line: FaultLine::default(),
             object: None,
             time_s: 0.0,
             fault: None,
@@ -105,16 +133,9 @@ impl SimGlove {
         }
     }
 
-    /// Puts an object between the fingers that they meet at `contact_closure` (0..1, smaller
-    /// for bigger objects), or takes it away (`None`). Taking it away from a closed hand is
-    /// a slip.
-    pub fn set_object(&mut self, contact_closure: Option<f64>) {
-        self.object = contact_closure.map(|c| c.clamp(0.05, 0.95));
-    }
-
-    /// True when an object is between the fingers.
-    pub fn has_object(&self) -> bool {
-        self.object.is_some()
+    /// The handle on what is between the fingers.
+    pub fn contents(&self) -> HandContents {
+        self.contents.clone()
     }
 
     /// What the hand really does (the simulator's ground truth, for tests).
@@ -130,10 +151,9 @@ impl SimGlove {
         }
     }
 
-    /// Forces a fault (an actuator failure, a lost connection).
-    pub fn inject_fault(&mut self, fault: GloveFault) {
-        self.fault = Some(fault);
-        self.status = GloveStatus::Fault(fault);
+    /// A handle to trip faults (an actuator failure, a lost connection) from outside.
+    pub fn fault_line(&self) -> FaultLine<GloveFault> {
+        self.fault_line.clone()
     }
 
     /// Every command accepted so far, in order.
@@ -180,6 +200,7 @@ impl Glove for SimGlove {
         self.poll(now_s)?;
         self.target = 1.0;
         self.force = force;
+        self.status = GloveStatus::Moving;
         self.commands.push(GloveCommand::Close {
             time_s: now_s,
             force,
@@ -194,6 +215,7 @@ impl Glove for SimGlove {
         self.poll(now_s)?;
         self.target = 0.0;
         self.force = 0.0;
+        self.status = GloveStatus::Moving;
         self.commands.push(GloveCommand::Open { time_s: now_s });
         Ok(())
     }
@@ -201,9 +223,14 @@ impl Glove for SimGlove {
     fn poll(&mut self, now_s: f64) -> Result<GloveStatus, GloveError> {
         let dt = (now_s - self.time_s).max(0.0);
         self.time_s = self.time_s.max(now_s);
+        if let Some(f) = self.fault_line.take() {
+            self.fault = Some(f);
+            self.status = GloveStatus::Fault(f);
+        }
         if let Some(f) = self.fault {
             return Ok(GloveStatus::Fault(f));
         }
+        self.object = self.contents.get();
         let goal = self.stop_closure();
         let step = dt / self.config.full_stroke_s;
         let moving = (goal - self.closure).abs() > 1e-9;

@@ -2,9 +2,11 @@
 //! hand closes on. Deterministic; driven by `poll(now)`.
 
 pub mod arm;
+pub mod fault;
 pub mod glove;
 pub mod kinematics;
 pub mod profile;
 
 pub use arm::{ArmCommand, SimArm, SimArmConfig};
-pub use glove::{GloveCommand, SimGlove, SimGloveConfig};
+pub use fault::FaultLine;
+pub use glove::{GloveCommand, HandContents, SimGlove, SimGloveConfig};

@@ -1,0 +1,165 @@
+//! What the engine reports: typed, timestamped events for the user feedback, the recorder and
+//! the tests.
+
+use super::arm::{ArmError, ArmFault};
+use super::executor::StepFailure;
+use super::plan::{PlanError, Primitive};
+use super::safety::SafetyViolation;
+use crate::catalog::ClassId;
+use crate::grammar::span::Span;
+use crate::machine::{StateId, TransitionId};
+use crate::perception::grasp::GraspState;
+
+/// One event, at the time of the input that caused it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Event {
+    /// Seconds on the session clock.
+    pub time_s: f64,
+    /// What happened.
+    pub kind: EventKind,
+}
+
+/// What happened.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EventKind {
+    /// The user dwells on the intent region of an object (feedback before an intent).
+    Dwell {
+        /// The object's track.
+        track_id: u64,
+        /// Its class.
+        class: ClassId,
+        /// Progress toward an intent, 0..=1.
+        progress: f64,
+    },
+    /// A transition was chosen and its checks passed; its plan starts now.
+    TransitionChosen {
+        /// The transition.
+        transition: TransitionId,
+        /// The state it leaves.
+        from: StateId,
+        /// The state it leads to.
+        to: StateId,
+        /// Where the grammar declares it.
+        span: Span,
+    },
+    /// A plan was accepted by the executor.
+    PlanStarted {
+        /// The transition it carries out.
+        transition: TransitionId,
+        /// How many primitive steps it has.
+        steps: usize,
+    },
+    /// A step was issued to the devices.
+    StepStarted {
+        /// Index in the plan.
+        index: usize,
+        /// The action it belongs to.
+        action: String,
+        /// The call.
+        primitive: Primitive,
+    },
+    /// A step finished.
+    StepFinished {
+        /// Index in the plan.
+        index: usize,
+    },
+    /// The plan finished; the machine is in `state`.
+    PlanFinished {
+        /// The transition it carried out.
+        transition: TransitionId,
+        /// The state now.
+        state: StateId,
+    },
+    /// The machine entered a state.
+    Entered {
+        /// The state.
+        state: StateId,
+    },
+    /// An intent was seen and nothing was done.
+    IntentIgnored {
+        /// Why.
+        reason: IgnoreReason,
+    },
+    /// Something failed; the arm was told to stop.
+    Fault {
+        /// What.
+        reason: FaultReason,
+    },
+    /// A failure transition of the grammar fired (`grasp_lost`, `action_failed`).
+    Recovery {
+        /// The transition.
+        transition: TransitionId,
+        /// Where the grammar declares it.
+        span: Span,
+    },
+    /// The state was set to match what the glove reads.
+    StateReconciled {
+        /// The state before.
+        from: StateId,
+        /// The state now.
+        to: StateId,
+        /// What the glove read.
+        observed: GraspState,
+    },
+    /// Emergency stop: everything halts until a reset.
+    Halted,
+    /// The halt was lifted by an explicit reset.
+    Reset,
+}
+
+/// Why an intent led to no action.
+#[derive(Clone, Debug, PartialEq)]
+pub enum IgnoreReason {
+    /// A plan is running.
+    Busy,
+    /// The engine is halted by the emergency stop.
+    Halted,
+    /// The intent is at no object.
+    NoObject,
+    /// No transition fires in this state on this kind of object.
+    NoTransition {
+        /// The current state.
+        state: StateId,
+        /// True when an `ignore` declaration says so on purpose.
+        declared: bool,
+    },
+    /// The plan needs a 3D target and the gaze has none, or one that is not finite.
+    TargetMissing(PlanError),
+    /// The plan cannot be built from the catalogue (a parameter out of range, ...).
+    InvalidPlan(PlanError),
+    /// A move of the plan would leave the workspace, enter a keep-out zone or exceed a limit.
+    Unsafe(SafetyViolation),
+    /// The arm cannot reach a target of the plan.
+    Unreachable(ArmError),
+}
+
+/// What failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FaultReason {
+    /// A plan step failed.
+    Step {
+        /// The transition whose plan failed.
+        transition: TransitionId,
+        /// The step's index.
+        index: usize,
+        /// Why.
+        failure: StepFailure,
+    },
+    /// The arm faulted while no plan ran.
+    Arm(ArmFault),
+    /// The arm driver failed while no plan ran.
+    ArmDriver(ArmError),
+    /// The glove reads a grasp the machine's state cannot have.
+    GloveContradicts {
+        /// The state.
+        state: StateId,
+        /// What the glove read.
+        observed: GraspState,
+    },
+    /// No state of the grammar matches what the glove reads; the state is kept.
+    NoMatchingState(GraspState),
+    /// Entry transitions without actions lead in a circle.
+    EntryLoop(StateId),
+    /// The controller reported a fault (a lost connection, a detached wrist, ...).
+    External(String),
+}
