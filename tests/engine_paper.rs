@@ -133,7 +133,10 @@ fn pick_pour_place() {
             _ => None,
         })
         .collect();
-    assert!((rotations[0].angle_rad - 1.5708).abs() < 1e-12);
+    let pour = world.catalog.action("pour").unwrap();
+    let tilt = pour.parameters["tilt_rad"].default;
+    let tilt_speed = pour.parameters["tilt_speed_rad_s"].default;
+    assert_eq!(rotations[0].angle_rad, tilt);
     assert_eq!(
         rotations[0].axis.into_inner(),
         nalgebra::Vector3::new(1.0, 0.0, 0.0)
@@ -151,7 +154,7 @@ fn pick_pour_place() {
             _ => None,
         })
         .collect();
-    assert!(times[1] - times[0] >= 3.0 + 1.5708 / 0.6);
+    assert!(times[1] - times[0] >= 3.0 + tilt / tilt_speed);
     assert_eq!(world.glove_commands().len(), 2);
     let chosen: Vec<_> = world
         .events
