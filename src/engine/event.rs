@@ -3,6 +3,7 @@
 
 use super::arm::{ArmError, ArmFault};
 use super::executor::StepFailure;
+use super::glove::GloveFault;
 use super::plan::{PlanError, Primitive};
 use super::safety::SafetyViolation;
 use crate::catalog::ClassId;
@@ -103,7 +104,7 @@ pub enum EventKind {
     },
     /// Emergency stop: everything halts until a reset.
     Halted,
-    /// The halt was lifted by an explicit reset.
+    /// An explicit reset cleared the arm's latched fault and lifted any halt.
     Reset,
 }
 
@@ -131,6 +132,17 @@ pub enum IgnoreReason {
     Unsafe(SafetyViolation),
     /// The arm cannot reach a target of the plan.
     Unreachable(ArmError),
+    /// The arm or the glove is faulted; a reset is needed.
+    DeviceFault(DeviceFault),
+}
+
+/// A device's latched fault.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DeviceFault {
+    /// The arm's.
+    Arm(ArmFault),
+    /// The glove's.
+    Glove(GloveFault),
 }
 
 /// What failed.
@@ -158,8 +170,9 @@ pub enum FaultReason {
     },
     /// No state of the grammar matches what the glove reads; the state is kept.
     NoMatchingState(GraspState),
-    /// Entry transitions without actions lead in a circle.
-    EntryLoop(StateId),
+    /// Automatic transitions (entry, grasp_lost, action_failed) followed one another more than
+    /// 64 times on one input: the grammar loops; the engine stays in this state.
+    AutomaticLoop(StateId),
     /// The controller reported a fault (a lost connection, a detached wrist, ...).
     External(String),
 }

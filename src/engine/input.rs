@@ -34,7 +34,8 @@ pub enum Input {
         /// Seconds on the session clock.
         time_s: f64,
     },
-    /// An explicit reset after an emergency stop.
+    /// An explicit reset by the operator: clears a latched arm fault and lifts the emergency
+    /// stop's halt (ignored while a plan runs).
     Reset {
         /// Seconds on the session clock.
         time_s: f64,

@@ -19,7 +19,7 @@ pub use arm::{
     AngularLimits, Arm, ArmError, ArmFault, ArmStatus, LinearLimits, ToolRotation, Unreachable,
 };
 pub use config::{ConfigError, EngineConfig};
-pub use event::{Event, EventKind, FaultReason, IgnoreReason};
+pub use event::{DeviceFault, Event, EventKind, FaultReason, IgnoreReason};
 pub use executor::{Executor, ExecutorConfig, Progress, StepFailure};
 pub use glove::{Glove, GloveError, GloveFault, GloveStatus};
 pub use input::{Input, InputError};

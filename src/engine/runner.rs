@@ -5,9 +5,9 @@ use thiserror::Error;
 
 use super::arm::{Arm, ArmStatus};
 use super::config::{ConfigError, EngineConfig};
-use super::event::{Event, EventKind, FaultReason, IgnoreReason};
+use super::event::{DeviceFault, Event, EventKind, FaultReason, IgnoreReason};
 use super::executor::{Executor, ExecutorConfig, Progress};
-use super::glove::Glove;
+use super::glove::{Glove, GloveStatus};
 use super::input::{Input, InputError};
 use super::plan::{self, Plan, PlanContext, PlanError, Primitive};
 use super::safety::SafeArm;
@@ -47,18 +47,21 @@ pub enum EngineError {
 enum Mode {
     /// Waiting for an intent.
     Ready,
-    /// A plan runs for `transition`, leading to `to`.
+    /// A plan runs for `transition`, leading to `to`; `automatic` when the transition was
+    /// not triggered by an intent (entry, grasp_lost, action_failed).
     Running {
         transition: TransitionId,
         to: StateId,
         gazed: Option<ClassId>,
+        automatic: bool,
     },
     /// Emergency stop until reset.
     Halted,
 }
 
-/// Entry transitions without actions followed in a row before the engine calls it a loop.
-const MAX_ENTRY_CHAIN: usize = 64;
+/// Automatic transitions (entry, grasp_lost, action_failed) one input may take before the
+/// engine calls it a loop.
+const AUTOMATIC_BUDGET: usize = 64;
 
 /// The runtime engine.
 #[derive(Debug)]
@@ -76,6 +79,7 @@ pub struct Engine<A: Arm, G: Glove> {
     started: bool,
     grasp: Option<GraspState>,
     arm_fault_reported: bool,
+    automatic_budget: usize,
     progress: Vec<Progress>,
 }
 
@@ -131,6 +135,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             started: false,
             grasp: None,
             arm_fault_reported: false,
+            automatic_budget: AUTOMATIC_BUDGET,
             progress: Vec::new(),
         })
     }
@@ -194,9 +199,10 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             return Err(InputError::DwellNotANumber);
         }
         self.last_time_s = now;
+        self.automatic_budget = AUTOMATIC_BUDGET;
         if !self.started {
             self.started = true;
-            self.enter(now, self.state, events);
+            self.enter(now, self.state, true, events);
         }
         match input {
             Input::Observation(o) => self.observe(o, events),
@@ -235,7 +241,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             (Mode::Halted, _) => Some(IgnoreReason::Halted),
             (Mode::Running { .. }, _) => Some(IgnoreReason::Busy),
             (Mode::Ready, None) => Some(IgnoreReason::NoObject),
-            (Mode::Ready, Some(_)) => None,
+            (Mode::Ready, Some(_)) => self.device_fault().map(IgnoreReason::DeviceFault),
         };
         if let Some(reason) = ignored {
             Self::push(events, now, EventKind::IntentIgnored { reason });
@@ -246,6 +252,17 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             Ok(t) => self.take(now, t, Some(&gazed), events),
             Err(reason) => Self::push(events, now, EventKind::IntentIgnored { reason }),
         }
+    }
+
+    /// The fault the arm or the glove reports, if any.
+    fn device_fault(&self) -> Option<DeviceFault> {
+        if let ArmStatus::Fault(f) = self.arm.status() {
+            return Some(DeviceFault::Arm(f));
+        }
+        if let GloveStatus::Fault(f) = self.glove.status() {
+            return Some(DeviceFault::Glove(f));
+        }
+        None
     }
 
     /// Checks and starts a transition. Moving plans are checked against the safety limits
@@ -260,6 +277,14 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         let Some(transition) = self.machine.transitions.get(id.0) else {
             return;
         };
+        if !matches!(transition.trigger, Trigger::Intent { .. }) {
+            if self.automatic_budget == 0 {
+                let reason = FaultReason::AutomaticLoop(self.state);
+                Self::push(events, now, EventKind::Fault { reason });
+                return;
+            }
+            self.automatic_budget -= 1;
+        }
         let plan = match self.build_plan(id, gazed) {
             Ok(plan) => plan,
             Err(e) => {
@@ -290,7 +315,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         );
         if plan.steps.is_empty() {
             self.apply_changes(id, gazed.map(|g| g.class));
-            self.enter(now, to, events);
+            self.enter(now, to, true, events);
             return;
         }
         let steps = plan.steps.len();
@@ -304,10 +329,12 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             );
             return;
         }
+        let automatic = !matches!(transition.trigger, Trigger::Intent { .. });
         self.mode = Mode::Running {
             transition: id,
             to,
             gazed: gazed.map(|g| g.class),
+            automatic,
         };
         Self::push(
             events,
@@ -317,7 +344,11 @@ impl<A: Arm, G: Glove> Engine<A, G> {
                 steps,
             },
         );
-        self.tick(now, events);
+        // An intent's plan starts at once; an automatic one at the next tick, so a failing
+        // recovery cannot recurse into another.
+        if !automatic {
+            self.tick(now, events);
+        }
     }
 
     fn build_plan(&self, id: TransitionId, gazed: Option<&GazedObject>) -> Result<Plan, PlanError> {
@@ -396,29 +427,24 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         }
     }
 
-    /// Enters `state` and runs its entry transitions at once.
-    fn enter(&mut self, now: f64, state: StateId, events: &mut Vec<Event>) {
-        let mut state = state;
-        for _ in 0..MAX_ENTRY_CHAIN {
-            if state != self.state {
-                self.state = state;
-                Self::push(events, now, EventKind::Entered { state });
-            }
-            if !step::holds_object(&self.machine.states[state.0]) {
-                self.held = None;
-            }
-            let Some(entry) = self.machine.entry(state) else {
-                return;
-            };
-            let actionless = self.machine.transitions[entry.0].actions.is_empty();
-            self.take(now, entry, None, events);
-            if !actionless || self.is_busy() {
-                return;
-            }
-            state = self.state;
+    /// Enters `state`: runs its entry transition at once, or else (with `check_glove`) checks
+    /// the last glove reading against it.
+    fn enter(&mut self, now: f64, state: StateId, check_glove: bool, events: &mut Vec<Event>) {
+        if state != self.state {
+            self.state = state;
+            Self::push(events, now, EventKind::Entered { state });
         }
-        let state = self.state;
-        self.fail(now, FaultReason::EntryLoop(state), events);
+        if !step::holds_object(&self.machine.states[state.0]) {
+            self.held = None;
+        }
+        if self.device_fault().is_some() {
+            return;
+        }
+        if let Some(entry) = self.machine.entry(state) {
+            self.take(now, entry, None, events);
+        } else if check_glove && self.mode == Mode::Ready {
+            self.check_grasp(now, events);
+        }
     }
 
     fn tick(&mut self, now: f64, events: &mut Vec<Event>) {
@@ -438,6 +464,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             transition,
             to,
             gazed,
+            automatic,
         } = self.mode
         else {
             return;
@@ -478,7 +505,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
                         state: to,
                     },
                 );
-                self.enter(now, to, events);
+                self.enter(now, to, true, events);
             }
             Progress::PlanFailed { index, failure } => {
                 self.mode = Mode::Ready;
@@ -489,7 +516,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
                     index,
                     failure,
                 };
-                self.fail(now, reason, events);
+                self.fail_and_recover(now, reason, !automatic, events);
             }
         }
     }
@@ -511,6 +538,18 @@ impl<A: Arm, G: Glove> Engine<A, G> {
     /// A failure: stop the arm, report, set the state that matches the glove, fire the
     /// grammar's `action_failed` transition if it has one, run entry transitions.
     fn fail(&mut self, now: f64, reason: FaultReason, events: &mut Vec<Event>) {
+        self.fail_and_recover(now, reason, true, events);
+    }
+
+    /// As [`fail`](Self::fail); without `recover` (a recovery plan itself failed) the state is
+    /// reconciled and nothing more starts.
+    fn fail_and_recover(
+        &mut self,
+        now: f64,
+        reason: FaultReason,
+        recover: bool,
+        events: &mut Vec<Event>,
+    ) {
         let halted = self.mode == Mode::Halted;
         if !halted {
             self.mode = Mode::Ready;
@@ -525,11 +564,14 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             return;
         }
         self.reconcile(now, events);
+        if !recover {
+            return;
+        }
         if let Some(t) = self.machine.fire(self.state, &Stimulus::ActionFailed) {
             self.recover(now, t, events);
         } else {
             let state = self.state;
-            self.enter(now, state, events);
+            self.enter(now, state, false, events);
         }
     }
 
@@ -581,9 +623,17 @@ impl<A: Arm, G: Glove> Engine<A, G> {
 
     fn grasp_read(&mut self, now: f64, observed: GraspState, events: &mut Vec<Event>) {
         self.grasp = Some(observed);
-        if self.mode != Mode::Ready {
-            return;
+        if self.mode == Mode::Ready {
+            self.check_grasp(now, events);
         }
+    }
+
+    /// Compares the last glove reading with the state: `grasp_lost` when an object is lost,
+    /// a fault and a reconciled state when the reading contradicts the state.
+    fn check_grasp(&mut self, now: f64, events: &mut Vec<Event>) {
+        let Some(observed) = self.grasp else {
+            return;
+        };
         let state = &self.machine.states[self.state.0];
         if step::agrees(state, observed) {
             return;
@@ -608,8 +658,10 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         Self::push(events, now, EventKind::Halted);
     }
 
+    /// An explicit reset: clears a latched arm fault, lifts the halt, sets the state that
+    /// matches the glove. Ignored while a plan runs.
     fn reset(&mut self, now: f64, events: &mut Vec<Event>) {
-        if self.mode != Mode::Halted {
+        if self.is_busy() {
             return;
         }
         if let Err(e) = self.arm.clear_fault(now) {
@@ -627,7 +679,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         Self::push(events, now, EventKind::Reset);
         self.reconcile(now, events);
         let state = self.state;
-        self.enter(now, state, events);
+        self.enter(now, state, false, events);
     }
 }
 

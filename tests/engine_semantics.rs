@@ -1,0 +1,380 @@
+//! The engine's runtime semantics on the paper's grammar: busy, refusals before a moving
+//! transition, grasp failure and slip, action failures reconciled with the glove, e-stop
+//! until reset, determinism.
+
+mod engine_world;
+
+use engine_world::World;
+use gazegrammar::drivers::sim::{ArmCommand, GloveCommand};
+use gazegrammar::engine::{
+    ArmError, ArmFault, DeviceFault, EventKind, FaultReason, GloveFault, IgnoreReason, Input,
+    PlanError, SafetyViolation, StepFailure, Unreachable,
+};
+use gazegrammar::perception::frames::Point3;
+use gazegrammar::perception::grasp::GraspState;
+
+fn ignored(world: &World) -> Vec<IgnoreReason> {
+    world
+        .events
+        .iter()
+        .filter_map(|e| match &e.kind {
+            EventKind::IntentIgnored { reason } => Some(reason.clone()),
+            _ => None,
+        })
+        .collect()
+}
+
+fn faults(world: &World) -> Vec<FaultReason> {
+    world
+        .events
+        .iter()
+        .filter_map(|e| match &e.kind {
+            EventKind::Fault { reason } => Some(reason.clone()),
+            _ => None,
+        })
+        .collect()
+}
+
+fn motions(world: &World) -> usize {
+    world
+        .arm_commands()
+        .iter()
+        .filter(|c| {
+            matches!(
+                c,
+                ArmCommand::MoveLinear { .. } | ArmCommand::RotateTool { .. }
+            )
+        })
+        .count()
+}
+
+#[test]
+fn intents_are_ignored_while_a_plan_runs() {
+    let mut world = World::paper();
+    world.tick();
+    world.intent_at(1);
+    world.run_for(0.5);
+    world.intent_at(2);
+    world.intent_at(3);
+    assert_eq!(ignored(&world), [IgnoreReason::Busy, IgnoreReason::Busy]);
+    world.settle(20.0);
+    assert_eq!(world.engine.state(), world.state("vessel"));
+}
+
+#[test]
+fn an_intent_without_a_transition_changes_nothing() {
+    let mut world = World::paper();
+    world.tick();
+    world.intent_at(2); // the bowl, from idle: declared `ignore`
+    world.settle(1.0);
+    let idle = world.state("idle");
+    assert_eq!(
+        ignored(&world),
+        [IgnoreReason::NoTransition {
+            state: idle,
+            declared: true
+        }]
+    );
+    assert_eq!(world.engine.state(), idle);
+    assert!(world.arm_commands().is_empty() && world.glove_commands().is_empty());
+}
+
+#[test]
+fn targets_missing_or_not_finite_move_nothing() {
+    let mut world = World::paper();
+    world.tick();
+    world.intent_at_point(1, None);
+    world.intent_at_point(1, Some(Point3::new(f64::NAN, 0.2, 0.05)));
+    world.intent_at_point(1, Some(Point3::new(0.7, f64::INFINITY, 0.05)));
+    world.settle(1.0);
+    let reasons = ignored(&world);
+    assert!(matches!(
+        reasons[0],
+        IgnoreReason::TargetMissing(PlanError::TargetMissing { .. })
+    ));
+    assert_eq!(
+        reasons[1],
+        IgnoreReason::TargetMissing(PlanError::TargetNotFinite)
+    );
+    assert_eq!(
+        reasons[2],
+        IgnoreReason::TargetMissing(PlanError::TargetNotFinite)
+    );
+    assert!(world.arm_commands().is_empty() && world.glove_commands().is_empty());
+    assert_eq!(world.engine.state(), world.state("idle"));
+}
+
+#[test]
+fn targets_outside_the_workspace_are_refused_before_the_transition() {
+    let mut world = World::paper();
+    world.place("cup", 9, Point3::new(1.4, 0.0, 0.05));
+    world.place("apple", 10, Point3::new(0.4, 0.7, 0.05)); // in the user's body zone
+    world.tick();
+    world.intent_at(9);
+    world.intent_at(10);
+    world.settle(1.0);
+    let reasons = ignored(&world);
+    assert!(
+        matches!(
+            reasons[0],
+            IgnoreReason::Unsafe(SafetyViolation::OutsideWorkspace { .. })
+        ),
+        "{reasons:?}"
+    );
+    assert!(matches!(reasons[1], IgnoreReason::Unsafe(_)), "{reasons:?}");
+    assert!(
+        !world
+            .kinds()
+            .iter()
+            .any(|k| matches!(k, EventKind::TransitionChosen { .. }))
+    );
+    assert!(world.arm_commands().is_empty());
+}
+
+#[test]
+fn unreachable_targets_are_refused_before_the_transition() {
+    let catalog = engine_world::catalog();
+    let machine = engine_world::assist(&catalog);
+    let mut config = engine_world::config();
+    config.safety.workspace =
+        gazegrammar::engine::Aabb::new(Point3::new(-3.0, -3.0, -1.0), Point3::new(3.0, 3.0, 3.0));
+    config.safety.keep_outs.clear();
+    let arm = gazegrammar::drivers::sim::SimArm::new(Default::default());
+    let glove = gazegrammar::drivers::sim::SimGlove::new(Default::default());
+    let mut engine =
+        gazegrammar::engine::Engine::new(machine, catalog.clone(), config, arm, glove).unwrap();
+    let cup = catalog.objects.class_by_name("cup").unwrap();
+    let observation = gazegrammar::perception::Observation {
+        time_s: 0.0,
+        gazed: Some(gazegrammar::perception::GazedObject {
+            track_id: 1,
+            class: cup,
+            affordances: catalog.objects.class(cup).unwrap().affordances,
+            region: gazegrammar::perception::Region::Right,
+            target: Some(Point3::new(1.8, 0.0, 0.1)),
+        }),
+        intent: true,
+        dwell: 1.0,
+    };
+    let mut events = Vec::new();
+    engine
+        .handle(&Input::Observation(observation), &mut events)
+        .unwrap();
+    assert!(
+        events.iter().any(|e| e.kind
+            == EventKind::IntentIgnored {
+                reason: IgnoreReason::Unreachable(ArmError::Unreachable(Unreachable::NoSolution))
+            }),
+        "{events:?}"
+    );
+    assert!(engine.arm().inner().commands().is_empty());
+}
+
+#[test]
+fn closing_on_nothing_fires_the_failure_transition_and_releases() {
+    let mut world = World::paper();
+    world.tick();
+    // The user looks 10 cm beside the cup: the hand closes on nothing.
+    world.intent_at_point(1, Some(Point3::new(0.7, 0.3, 0.05)));
+    world.settle(20.0);
+    assert_eq!(
+        world.engine.state(),
+        world.state("idle"),
+        "{:#?}",
+        world.kinds()
+    );
+    let kinds = world.kinds();
+    let recovery = kinds
+        .iter()
+        .position(|k| matches!(k, EventKind::Recovery { .. }))
+        .unwrap();
+    let entered_empty = kinds
+        .iter()
+        .position(|k| {
+            **k == EventKind::Entered {
+                state: world.state("empty"),
+            }
+        })
+        .unwrap();
+    assert!(recovery < entered_empty);
+    assert!(matches!(
+        world.glove_commands(),
+        [GloveCommand::Close { .. }, GloveCommand::Open { .. }]
+    ));
+    // The release moves no arm: only the three moves of reach and grasp.
+    assert_eq!(motions(&world), 3);
+}
+
+#[test]
+fn a_slip_while_holding_releases_without_moving_the_arm() {
+    let mut world = World::paper();
+    world.tick();
+    world.intent_at(1);
+    world.settle(20.0);
+    assert_eq!(world.engine.state(), world.state("vessel"));
+    let moves = motions(&world);
+    world.slip();
+    world.settle(5.0);
+    assert_eq!(world.engine.state(), world.state("idle"));
+    assert_eq!(motions(&world), moves);
+    assert!(matches!(
+        world.glove_commands().last(),
+        Some(GloveCommand::Open { .. })
+    ));
+    assert_eq!(world.engine.glove().truth(), GraspState::Open);
+}
+
+#[test]
+fn a_protective_stop_mid_reach_stops_and_reconciles() {
+    let mut world = World::paper();
+    world.tick();
+    world.intent_at(1);
+    world.run_for(0.6);
+    world.arm_faults.trip(ArmFault::ProtectiveStop);
+    world.run_for(0.5);
+    assert!(!world.engine.is_busy());
+    assert!(matches!(
+        faults(&world)[..],
+        [FaultReason::Step {
+            failure: StepFailure::ArmFault(ArmFault::ProtectiveStop),
+            ..
+        }]
+    ));
+    assert!(matches!(
+        world.arm_commands().last(),
+        Some(ArmCommand::Stop { .. })
+    ));
+    assert_eq!(world.engine.state(), world.state("idle"));
+    // The arm stays faulted until an explicit reset: an intent now is refused.
+    world.intent_at(1);
+    world.run_for(0.1);
+    assert_eq!(
+        ignored(&world),
+        [IgnoreReason::DeviceFault(DeviceFault::Arm(
+            ArmFault::ProtectiveStop
+        ))]
+    );
+    assert_eq!(faults(&world).len(), 1);
+    world.handle(Input::Reset { time_s: world.now });
+    world.intent_at(1);
+    world.settle(20.0);
+    assert_eq!(world.engine.state(), world.state("vessel"));
+}
+
+#[test]
+fn a_failure_while_holding_keeps_what_the_glove_holds() {
+    let mut world = World::paper();
+    world.tick();
+    world.intent_at(1);
+    // Into the lift of the grasp: the hand holds the cup.
+    while !world
+        .kinds()
+        .iter()
+        .any(|k| matches!(k, EventKind::StepStarted { index: 4, .. }))
+    {
+        world.tick();
+    }
+    world.tick();
+    world.arm_faults.trip(ArmFault::ProtectiveStop);
+    world.run_for(0.5);
+    assert_eq!(faults(&world).len(), 1);
+    // The plan failed, the glove holds the cup: the state that matches is `vessel`.
+    assert_eq!(
+        world.engine.state(),
+        world.state("vessel"),
+        "{:#?}",
+        world.kinds()
+    );
+    assert_eq!(world.engine.held(), Some(world.class("cup")));
+}
+
+#[test]
+fn a_glove_fault_mid_close_fails_the_plan_and_stops_the_arm() {
+    let mut world = World::paper();
+    world.tick();
+    world.intent_at(1);
+    while !world
+        .kinds()
+        .iter()
+        .any(|k| matches!(k, EventKind::StepStarted { index: 2, .. }))
+    {
+        world.tick();
+    }
+    world.glove_faults.trip(GloveFault::Actuator);
+    world.run_for(1.0);
+    let f = faults(&world);
+    assert!(
+        matches!(
+            f[..],
+            [FaultReason::Step {
+                failure: StepFailure::GloveFault(GloveFault::Actuator),
+                ..
+            }]
+        ),
+        "{f:?}"
+    );
+    assert!(matches!(
+        world.arm_commands().last(),
+        Some(ArmCommand::Stop { .. })
+    ));
+    assert!(world.arm_steady());
+    world.intent_at(3);
+    assert_eq!(
+        ignored(&world),
+        [IgnoreReason::DeviceFault(DeviceFault::Glove(
+            GloveFault::Actuator
+        ))]
+    );
+}
+
+#[test]
+fn emergency_stop_halts_until_reset() {
+    let mut world = World::paper();
+    world.tick();
+    world.intent_at(1);
+    world.run_for(0.5);
+    world.handle(Input::EmergencyStop { time_s: world.now });
+    assert!(world.engine.is_halted());
+    assert!(matches!(
+        world.arm_commands().last(),
+        Some(ArmCommand::Stop { .. })
+    ));
+    let commands = world.arm_commands().len();
+    world.run_for(2.0);
+    world.intent_at(1);
+    world.run_for(2.0);
+    assert_eq!(world.arm_commands().len(), commands);
+    assert!(world.arm_steady());
+    assert_eq!(ignored(&world), [IgnoreReason::Halted]);
+    world.handle(Input::Reset { time_s: world.now });
+    assert!(!world.engine.is_halted());
+    world.intent_at(1);
+    world.settle(20.0);
+    assert_eq!(world.engine.state(), world.state("vessel"));
+}
+
+#[test]
+fn same_inputs_same_events() {
+    let run = || {
+        let mut world = World::paper();
+        world.tick();
+        world.intent_at(1);
+        world.settle(20.0);
+        world.intent_at(2);
+        world.run_for(2.0);
+        world.arm_faults.trip(ArmFault::ProtectiveStop);
+        world.run_for(1.0);
+        world.handle(Input::Reset { time_s: world.now });
+        world.intent_at(3);
+        world.settle(20.0);
+        (
+            world.events.clone(),
+            world.arm_commands().to_vec(),
+            world.glove_commands().to_vec(),
+        )
+    };
+    let a = run();
+    let b = run();
+    assert!(a.0.len() > 20);
+    assert_eq!(a, b);
+}
