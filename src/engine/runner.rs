@@ -221,6 +221,14 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         events.push(Event { time_s, kind });
     }
 
+    /// Drops any running plan, tells the arm to stop and reports the fault: every fault
+    /// event comes with a stop.
+    fn report_fault(&mut self, now: f64, reason: FaultReason, events: &mut Vec<Event>) {
+        // Best effort: the fault is reported whether or not the arm accepts the stop.
+        let _ = self.executor.cancel(now, &mut self.arm);
+        Self::push(events, now, EventKind::Fault { reason });
+    }
+
     fn observe(&mut self, o: &Observation, events: &mut Vec<Event>) {
         let now = o.time_s;
         if let (Some(g), true) = (&o.gazed, o.dwell > 0.0) {
@@ -279,8 +287,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         };
         if !matches!(transition.trigger, Trigger::Intent { .. }) {
             if self.automatic_budget == 0 {
-                let reason = FaultReason::AutomaticLoop(self.state);
-                Self::push(events, now, EventKind::Fault { reason });
+                self.report_fault(now, FaultReason::AutomaticLoop(self.state), events);
                 return;
             }
             self.automatic_budget -= 1;
@@ -554,12 +561,10 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         if !halted {
             self.mode = Mode::Ready;
         }
-        // Best effort: the fault is reported whether or not the arm accepts the stop.
-        let _ = self.executor.cancel(now, &mut self.arm);
         if let ArmStatus::Fault(_) = self.arm.status() {
             self.arm_fault_reported = true;
         }
-        Self::push(events, now, EventKind::Fault { reason });
+        self.report_fault(now, reason, events);
         if halted {
             return;
         }
@@ -611,13 +616,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
                 }
             }
             Some(_) => {}
-            None => Self::push(
-                events,
-                now,
-                EventKind::Fault {
-                    reason: FaultReason::NoMatchingState(observed),
-                },
-            ),
+            None => self.report_fault(now, FaultReason::NoMatchingState(observed), events),
         }
     }
 
@@ -665,13 +664,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             return;
         }
         if let Err(e) = self.arm.clear_fault(now) {
-            Self::push(
-                events,
-                now,
-                EventKind::Fault {
-                    reason: FaultReason::ArmDriver(e),
-                },
-            );
+            self.report_fault(now, FaultReason::ArmDriver(e), events);
             return;
         }
         self.arm_fault_reported = false;

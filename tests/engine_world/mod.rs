@@ -17,7 +17,6 @@ use gazegrammar::engine::{
 use gazegrammar::grammar::{SourceFile, parse};
 use gazegrammar::machine::{Machine, StateId, compile};
 use gazegrammar::perception::frames::{Base, Point3};
-use gazegrammar::perception::grasp::GraspState;
 use gazegrammar::perception::{GazedObject, Observation, Region};
 use nalgebra::Vector3;
 
@@ -109,14 +108,27 @@ pub struct World {
     pub glove_faults: FaultLine<GloveFault>,
     /// Feed the glove's true grasp state to the engine on every tick.
     pub feed_grasp: bool,
-    last_grasp: Option<GraspState>,
     glove_commands_seen: usize,
 }
 
 impl World {
     pub fn new(machine: Machine, catalog: Catalog) -> World {
-        let arm = SimArm::new(SimArmConfig::default());
-        let glove = SimGlove::new(SimGloveConfig::default());
+        World::with_devices(
+            machine,
+            catalog,
+            SimArmConfig::default(),
+            SimGloveConfig::default(),
+        )
+    }
+
+    pub fn with_devices(
+        machine: Machine,
+        catalog: Catalog,
+        arm: SimArmConfig,
+        glove: SimGloveConfig,
+    ) -> World {
+        let arm = SimArm::new(arm);
+        let glove = SimGlove::new(glove);
         let hand = glove.contents();
         let arm_faults = arm.fault_line();
         let glove_faults = glove.fault_line();
@@ -131,16 +143,20 @@ impl World {
             arm_faults,
             glove_faults,
             feed_grasp: true,
-            last_grasp: None,
             glove_commands_seen: 0,
         }
     }
 
     /// The paper's grammar with a cup, a bowl and the table.
     pub fn paper() -> World {
+        World::paper_with(SimGloveConfig::default())
+    }
+
+    /// The paper's scene with a glove built from `glove`.
+    pub fn paper_with(glove: SimGloveConfig) -> World {
         let catalog = catalog();
         let machine = assist(&catalog);
-        let mut world = World::new(machine, catalog);
+        let mut world = World::with_devices(machine, catalog, SimArmConfig::default(), glove);
         world.place("cup", 1, Point3::new(0.7, 0.2, 0.05));
         world.place("bowl", 2, Point3::new(0.7, -0.2, 0.035));
         world.place("table", 3, Point3::new(0.5, 0.3, 0.0));
@@ -210,13 +226,10 @@ impl World {
         self.handle(Input::Tick { time_s: self.now });
         if self.feed_grasp {
             let observed = self.engine.glove().truth();
-            if self.last_grasp != Some(observed) {
-                self.last_grasp = Some(observed);
-                self.handle(Input::Grasp {
-                    time_s: self.now,
-                    state: observed,
-                });
-            }
+            self.handle(Input::Grasp {
+                time_s: self.now,
+                state: observed,
+            });
         }
     }
 
