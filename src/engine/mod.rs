@@ -1,6 +1,56 @@
 //! Layer 5: run a compiled [`Machine`](crate::machine::Machine) on observations, execute the
 //! chosen plans through the [`Arm`] and [`Glove`] traits, and keep every arm command inside
 //! the safety layer. Time is always passed in; nothing here reads a clock.
+//!
+//! ```
+//! use std::path::Path;
+//! use gazegrammar::catalog::Catalog;
+//! use gazegrammar::drivers::sim::{SimArm, SimGlove};
+//! use gazegrammar::engine::{Aabb, Engine, EngineConfig, EventKind, Input, SafetyLimits};
+//! use gazegrammar::grammar::{SourceFile, parse};
+//! use gazegrammar::perception::frames::Point3;
+//! use gazegrammar::perception::{GazedObject, Observation, Region};
+//!
+//! let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+//! let catalog = Catalog::load(&root.join("objects.yaml"), &root.join("actions")).unwrap();
+//! let grammar = parse(&SourceFile::read(root.join("grammars/assist.grammar")).unwrap()).unwrap();
+//! let machine = gazegrammar::machine::compile(&grammar, &catalog).unwrap();
+//! let config = EngineConfig {
+//!     safety: SafetyLimits {
+//!         workspace: Aabb::new(Point3::new(0.2, -0.6, 0.05), Point3::new(1.0, 0.6, 0.8)),
+//!         keep_outs: vec![],
+//!         max_speed_m_s: 0.5,
+//!         max_acceleration_m_s2: 2.0,
+//!         max_angular_speed_rad_s: 1.5,
+//!         max_angular_acceleration_rad_s2: 4.0,
+//!     },
+//!     grasp_offset_m: nalgebra::Vector3::new(0.0, 0.0, -0.12),
+//!     linear_acceleration_m_s2: 1.0,
+//!     angular_acceleration_rad_s2: 2.0,
+//!     step_timeout_margin_s: 2.0,
+//!     position_tolerance_m: 1e-3,
+//!     angle_tolerance_rad: 1e-3,
+//! };
+//! let cup = catalog.objects.class_by_name("cup").unwrap();
+//! let affordances = catalog.objects.class(cup).unwrap().affordances;
+//! let (arm, glove) = (SimArm::new(Default::default()), SimGlove::new(Default::default()));
+//! let mut engine = Engine::new(machine, catalog, config, arm, glove).unwrap();
+//! let mut events = Vec::new();
+//! let gazed = GazedObject {
+//!     track_id: 1,
+//!     class: cup,
+//!     affordances,
+//!     region: Region::Right,
+//!     target: Some(Point3::new(0.7, 0.2, 0.05)),
+//! };
+//! let intent = Observation { time_s: 0.0, gazed: Some(gazed), intent: true, dwell: 1.0 };
+//! engine.handle(&Input::Observation(intent), &mut events).unwrap();
+//! assert!(events.iter().any(|e| matches!(e.kind, EventKind::TransitionChosen { .. })));
+//! for i in 1..=100 {
+//!     engine.handle(&Input::Tick { time_s: i as f64 * 0.01 }, &mut events).unwrap();
+//! }
+//! assert!(engine.is_busy()); // still reaching for the cup
+//! ```
 
 pub mod arm;
 pub mod config;
