@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 mod check;
 mod fmt;
+mod ursim;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
 #[derive(Parser, Debug)]
@@ -23,6 +24,8 @@ enum Command {
     Check(check::CheckArgs),
     /// Print the canonical form of a grammar, or check files are in it.
     Fmt(fmt::FmtArgs),
+    /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
+    Ursim(ursim::UrsimArgs),
 }
 
 /// Runs the parsed command.
@@ -30,5 +33,6 @@ pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(&args),
+        Command::Ursim(args) => ursim::run(args),
     }
 }
