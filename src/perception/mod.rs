@@ -4,6 +4,7 @@
 //! types from `catalog` (class ids, affordance sets); never `grammar` or `machine`.
 
 pub mod accuracy;
+pub mod box_depth;
 pub mod calibration;
 pub mod camera;
 pub mod context;

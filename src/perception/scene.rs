@@ -7,6 +7,8 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use super::camera::Pixel;
+
 /// A point on the scene image, in pixels.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ScenePixel {
@@ -25,6 +27,12 @@ impl ScenePixel {
     /// True when both coordinates are finite.
     pub fn is_finite(&self) -> bool {
         self.x_px.is_finite() && self.y_px.is_finite()
+    }
+
+    /// The same point in the camera models' convention (librealsense's: `(0, 0)` is the
+    /// centre of the top-left pixel), half a pixel up and left.
+    pub fn to_camera_pixel(self) -> Pixel {
+        Pixel::new(self.x_px - 0.5, self.y_px - 0.5)
     }
 
     /// Euclidean distance to another point, pixels (infinite past about 1e154 px).
@@ -197,6 +205,14 @@ mod tests {
         assert!((a.iou(&b(5.0, 0.0, 15.0, 10.0)) - 1.0 / 3.0).abs() < 1e-12);
         // Contained: intersection 25, union 100.
         assert!((a.iou(&b(0.0, 0.0, 5.0, 5.0)) - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn camera_pixels_are_centred() {
+        assert_eq!(
+            ScenePixel::new(0.5, 0.5).to_camera_pixel(),
+            Pixel::new(0.0, 0.0)
+        );
     }
 
     #[test]
