@@ -2,6 +2,15 @@
 //! joins, so a camera-frame point cannot be used as a robot-base point by mistake.
 //!
 //! Units are SI: metres for positions.
+//!
+//! Mixing frames does not compile:
+//!
+//! ```compile_fail
+//! use gazegrammar::perception::frames::{Base, Camera, Isometry, Point3, World};
+//! let in_camera = Point3::<Camera>::new(0.0, 0.0, 1.0);
+//! let world_to_base = Isometry::<World, Base>::identity();
+//! let _ = world_to_base * in_camera; // a camera point is not a world point
+//! ```
 
 use std::fmt;
 use std::marker::PhantomData;
