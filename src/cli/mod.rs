@@ -1,12 +1,16 @@
 //! The subcommands. Each lives in its own file and returns the process exit code:
 //! 0 success, 1 verification failure, 2 syntax, schema or I/O error.
 
-mod deproject;
-
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod check;
+mod deproject;
+mod export;
+mod fmt;
+mod graph;
+mod input;
 mod ursim;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
@@ -19,16 +23,29 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Verify a grammar against the catalogue: names, reachability, determinism, plans,
+    /// grasp failure, properties (with the shortest counterexample).
+    Check(check::CheckArgs),
+    /// Print the canonical form of a grammar, or check files are in it.
+    Fmt(fmt::FmtArgs),
     /// Deproject `u,v,depth` CSV rows on stdin to `x,y,z` camera-frame points on stdout.
     Deproject(deproject::DeprojectArgs),
     /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
     Ursim(ursim::UrsimArgs),
+    /// Print the machine as a Graphviz or Mermaid diagram.
+    Graph(graph::GraphArgs),
+    /// Print the machine as a Promela model for the SPIN model checker.
+    Export(export::ExportArgs),
 }
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
+        Command::Check(args) => check::run(args),
+        Command::Fmt(args) => fmt::run(&args),
         Command::Deproject(args) => deproject::run(args),
         Command::Ursim(args) => ursim::run(args),
+        Command::Graph(args) => graph::run(&args),
+        Command::Export(args) => export::run(&args),
     }
 }
