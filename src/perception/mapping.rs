@@ -46,6 +46,9 @@ pub enum MappingError {
         /// `affine` or `homography`.
         kind: &'static str,
     },
+    /// The coordinates are too large to compute with.
+    #[error("the calibration pixel coordinates are too large to fit: are they pixels?")]
+    TooLarge,
     /// The mapped point lies at infinity (on the homography's horizon).
     #[error("pixel ({u}, {v}) maps to infinity under the homography")]
     AtInfinity {
@@ -223,9 +226,13 @@ fn finish(
         let m = map.apply(s)?;
         sum += (m.u - d.u).powi(2) + (m.v - d.v).powi(2);
     }
+    let rms_residual_px = (sum / pairs.len() as f64).sqrt();
+    if !rms_residual_px.is_finite() {
+        return Err(MappingError::TooLarge);
+    }
     Ok(Calibrated {
         map,
-        rms_residual_px: (sum / pairs.len() as f64).sqrt(),
+        rms_residual_px,
     })
 }
 
