@@ -4,6 +4,9 @@ use std::path::Path;
 
 use super::span::{SourceFile, Span};
 
+/// The code of every syntax error in a grammar file.
+pub const SYNTAX_ERROR: &str = "E001";
+
 /// The code of "cannot read a file" (a grammar or any other input).
 pub const READ_ERROR: &str = "E002";
 

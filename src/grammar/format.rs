@@ -10,8 +10,8 @@
 //!   start or end of the file.
 //! - In a run of consecutive `state` lines, or of consecutive `kind` lines (not interrupted by
 //!   a blank line or a comment line), names are padded so the `=` line up, and in states the
-//!   `holds` line up too. Trailing comments of consecutive lines line up two spaces after the
-//!   longest of those lines.
+//!   `holds` line up too. Trailing comments of consecutive declarations that all have one
+//!   line up two spaces after the longest of them (the header's comment is not aligned).
 //! - Numbers are written in their shortest exact decimal form (`3`, `-0.5`), in scientific
 //!   form (`1e-7`) only when that is much shorter.
 //! - Conditions are written with `not`, `and`, `or` and the fewest parentheses that keep

@@ -15,8 +15,8 @@ mod same;
 pub mod span;
 mod syntax_error;
 
-pub use diagnostic::{Diagnostic, Label, READ_ERROR, Severity, TraceStep};
+pub use diagnostic::{Diagnostic, Label, READ_ERROR, SYNTAX_ERROR, Severity, TraceStep};
 pub use format::format;
 pub use parser::parse;
 pub use span::{SourceFile, Span};
-pub use syntax_error::{SYNTAX_ERROR, is_keyword};
+pub use syntax_error::is_keyword;

@@ -9,7 +9,7 @@ use super::ast::{
     IgnoreDecl, InitialDecl, Item, KindDecl, Literal, Pattern, PropertyDecl, PropertyKind,
     StateDecl, TransitionDecl,
 };
-use super::diagnostic::Diagnostic;
+use super::diagnostic::{Diagnostic, SYNTAX_ERROR};
 use super::span::{SourceFile, Span};
 use super::syntax_error;
 
@@ -35,7 +35,7 @@ pub fn parse(file: &SourceFile) -> Result<Grammar, Diagnostic> {
 }
 
 /// True for keyword and punctuation tokens, which carry no information beyond their place.
-pub(super) fn is_token(rule: Rule) -> bool {
+fn is_token(rule: Rule) -> bool {
     syntax_error::keyword_of(rule).is_some()
         || matches!(
             rule,
@@ -99,7 +99,7 @@ impl Builder<'_> {
     /// An error for a tree shape the pest grammar cannot produce (a bug, never bad input).
     fn malformed(&self, at: usize) -> Diagnostic {
         Diagnostic::error(
-            "E001",
+            SYNTAX_ERROR,
             self.file.span(at, at),
             "internal error: the parser produced an unexpected syntax tree",
         )
@@ -279,7 +279,7 @@ impl Builder<'_> {
     fn guard_expr(&self, pair: &Pair<'_, Rule>, depth: usize) -> Result<GuardExpr, Diagnostic> {
         if depth > MAX_GUARD_DEPTH {
             return Err(Diagnostic::error(
-                "E001",
+                SYNTAX_ERROR,
                 self.span(pair),
                 format!("condition nested more than {MAX_GUARD_DEPTH} levels deep"),
             )
@@ -351,9 +351,9 @@ impl Builder<'_> {
             .filter(|v| v.is_finite())
             .ok_or_else(|| {
                 Diagnostic::error(
-                    "E001",
+                    SYNTAX_ERROR,
                     value_span.clone(),
-                    format!("number `{}` is too large", number.as_str()),
+                    format!("number `{}` is out of range", number.as_str()),
                 )
                 .with_primary_label("not a finite number")
                 .with_help("parameters are plain numbers in the parameter's unit, e.g. `3.5`")

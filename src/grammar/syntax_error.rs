@@ -2,12 +2,9 @@
 
 use pest::error::{Error, ErrorVariant, InputLocation};
 
-use super::diagnostic::{Diagnostic, did_you_mean};
+use super::diagnostic::{Diagnostic, SYNTAX_ERROR, did_you_mean};
 use super::parser::Rule;
 use super::span::{SourceFile, Span};
-
-/// The code of every syntax error.
-pub const SYNTAX_ERROR: &str = "E001";
 
 /// The language's keywords and the rules that match them.
 const KEYWORDS: &[(Rule, &str)] = &[
