@@ -1,0 +1,64 @@
+//! Declarations that are probably mistakes: a kind nobody names (W003) and two states that
+//! one concrete user state matches (W004).
+
+use std::collections::HashMap;
+
+use crate::grammar::Diagnostic;
+use crate::machine::codes;
+use crate::machine::model::StateId;
+
+use super::domain::Domain;
+use super::plan::{UserState, describe_user_state};
+use super::state_name_span;
+
+/// Runs the lints.
+pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
+    let machine = domain.machine;
+    for kind in &machine.kinds {
+        if kind.references.is_empty() {
+            diags.push(
+                Diagnostic::warning(
+                    codes::UNUSED_KIND,
+                    kind.span.clone(),
+                    format!("kind `{}` is never used", kind.name),
+                )
+                .with_primary_label("no pattern names this kind")
+                .with_help("use it in an `intent at` or `holds` pattern, or delete it"),
+            );
+        }
+    }
+    // Bucket states by the concrete user states they match (linear in states × objects);
+    // each state is reported once, against the first earlier state it shares a bucket with.
+    let mut buckets: HashMap<UserState, StateId> = HashMap::new();
+    for s in 0..machine.states.len() {
+        let state = StateId(s);
+        let mut overlap = None;
+        for held in domain.held_values(state) {
+            let user = domain.user_state(state, held);
+            let first = *buckets.entry(user).or_insert(state);
+            if first != state && overlap.is_none() {
+                overlap = Some((first, user));
+            }
+        }
+        let Some((first, user)) = overlap else {
+            continue;
+        };
+        diags.push(
+            Diagnostic::warning(
+                codes::OVERLAPPING_STATES,
+                state_name_span(machine, state),
+                format!(
+                    "states `{}` and `{}` both match {}",
+                    machine.states[first.0].name,
+                    machine.states[s].name,
+                    describe_user_state(machine, user)
+                ),
+            )
+            .with_primary_label("this state")
+            .with_label(state_name_span(machine, first), "and this one")
+            .with_help(
+                "make their grip or held patterns disjoint, so an observed hand names one state",
+            ),
+        );
+    }
+}
