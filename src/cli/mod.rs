@@ -5,6 +5,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod check;
+mod fmt;
 mod ursim;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
@@ -17,6 +19,11 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Verify a grammar against the catalogue: names, reachability, determinism, plans,
+    /// grasp failure, properties (with the shortest counterexample).
+    Check(check::CheckArgs),
+    /// Print the canonical form of a grammar, or check files are in it.
+    Fmt(fmt::FmtArgs),
     /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
     Ursim(ursim::UrsimArgs),
 }
@@ -24,6 +31,8 @@ enum Command {
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
+        Command::Check(args) => check::run(args),
+        Command::Fmt(args) => fmt::run(&args),
         Command::Ursim(args) => ursim::run(args),
     }
 }
