@@ -1,6 +1,8 @@
 //! The subcommands. Each lives in its own file and returns the process exit code:
 //! 0 success, 1 verification failure, 2 syntax, schema or I/O error.
 
+mod deproject;
+
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -33,6 +35,8 @@ enum Command {
     Graph(graph::GraphArgs),
     /// Print the machine as a Promela model for the SPIN model checker.
     Export(export::ExportArgs),
+    /// Deproject `u,v,depth` CSV rows on stdin to `x,y,z` camera-frame points on stdout.
+    Deproject(deproject::DeprojectArgs),
 }
 
 /// Runs the parsed command.
@@ -43,5 +47,6 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Ursim(args) => ursim::run(args),
         Command::Graph(args) => graph::run(&args),
         Command::Export(args) => export::run(&args),
+        Command::Deproject(args) => deproject::run(args),
     }
 }
