@@ -19,5 +19,7 @@ pub mod engine;
 pub mod grammar;
 pub mod machine;
 pub mod perception;
+pub mod session;
+pub mod sim;
 #[cfg(feature = "ur")]
 pub mod ursim;

@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod check;
+mod demo;
 mod export;
 mod fmt;
 mod graph;
@@ -29,6 +30,8 @@ enum Command {
     Check(check::CheckArgs),
     /// Print the canonical form of a grammar, or check files are in it.
     Fmt(fmt::FmtArgs),
+    /// Run the paper's tasks in the simulated scene, narrating every step.
+    Demo(demo::DemoArgs),
     /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
     Ursim(ursim::UrsimArgs),
     /// Print the machine as a Graphviz or Mermaid diagram.
@@ -44,6 +47,7 @@ pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(&args),
+        Command::Demo(args) => demo::run(&args),
         Command::Ursim(args) => ursim::run(args),
         Command::Graph(args) => graph::run(&args),
         Command::Export(args) => export::run(&args),

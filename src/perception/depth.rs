@@ -207,7 +207,10 @@ mod tests {
         // Valid: 990 995 1000 1010 1020 -> 1000.
         assert_eq!(image.depth_at(Pixel::new(1.2, 0.9), &window), Ok(1.0));
         // Corner (3, 2), clipped: 60000(out), 1005, 0, 0 -> 1005 only.
-        assert_eq!(image.depth_at(Pixel::new(3.4, 2.4), &window), Ok(1005.0 * 0.001));
+        assert_eq!(
+            image.depth_at(Pixel::new(3.4, 2.4), &window),
+            Ok(1005.0 * 0.001)
+        );
         let window = DepthWindow::new(1, 0.2, 10.0).unwrap();
         assert!(matches!(
             image.depth_at(Pixel::new(0.0, 0.0), &window),

@@ -1,0 +1,128 @@
+//! `gazegrammar demo`: the paper's two tasks in the simulated scene, narrated as they happen.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use clap::{Args, ValueEnum};
+
+use gazegrammar::sim::setup::load;
+use gazegrammar::sim::{Line, Noise, SimConfig, Task, World};
+
+/// Arguments of `gazegrammar demo`.
+#[derive(Args, Debug)]
+#[command(after_help = "Examples:\n  \
+    gazegrammar demo\n  \
+    gazegrammar demo --task ppp --seed 7\n  \
+    gazegrammar demo --realtime\n\n\
+    Exit status: 0 every task succeeded and the machine ended in its initial state, \
+    1 a task failed, 2 the grammar or catalogue cannot be loaded.")]
+pub struct DemoArgs {
+    /// The grammar to run.
+    #[arg(long, default_value = "grammars/assist.grammar")]
+    grammar: PathBuf,
+    /// `objects.yaml`.
+    #[arg(long, default_value = "objects.yaml")]
+    objects: PathBuf,
+    /// The actions directory.
+    #[arg(long, default_value = "actions")]
+    actions: PathBuf,
+    /// Seed of every random stream (same seed, same run).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Which task(s) to run.
+    #[arg(long, value_enum, default_value_t = TaskChoice::Both)]
+    task: TaskChoice,
+    /// Pace the narration at the simulated clock's speed.
+    #[arg(long)]
+    realtime: bool,
+    /// Ideal devices and a perfect hand.
+    #[arg(long)]
+    no_noise: bool,
+}
+
+/// The tasks to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum TaskChoice {
+    /// Pick and place.
+    Pp,
+    /// Pick, pour and place.
+    Ppp,
+    /// Pick and place, then pick, pour and place.
+    Both,
+}
+
+/// Runs the command.
+pub fn run(args: &DemoArgs) -> ExitCode {
+    let (machine, catalog) = match load(&args.grammar, &args.objects, &args.actions) {
+        Ok(loaded) => loaded,
+        Err(e) => {
+            eprint!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let noise = if args.no_noise {
+        Noise::off()
+    } else {
+        Noise::default()
+    };
+    let config = SimConfig {
+        seed: args.seed,
+        subject: 0,
+        noise,
+    };
+    let mut world = match World::new(machine, catalog, &["cup", "bowl"], &config) {
+        Ok(w) => w,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let tasks: &[Task] = match args.task {
+        TaskChoice::Pp => &[Task::PickPlace],
+        TaskChoice::Ppp => &[Task::PickPourPlace],
+        TaskChoice::Both => &[Task::PickPlace, Task::PickPourPlace],
+    };
+    let started = Instant::now();
+    let realtime = args.realtime;
+    let mut stdout = std::io::stdout().lock();
+    let mut print = |line: Line| {
+        if realtime {
+            let due = Duration::from_secs_f64(line.time_s.max(0.0));
+            if let Some(wait) = due.checked_sub(started.elapsed()) {
+                std::thread::sleep(wait);
+            }
+        }
+        // A closed stdout (a pipe into `head`) just ends the narration.
+        let _ = writeln!(stdout, "{line}");
+    };
+    let mut all_ok = true;
+    for &task in tasks {
+        print(Line {
+            time_s: world.now_s(),
+            text: format!("task {}: start", task.code()),
+        });
+        match world.run_task(task, &mut print) {
+            Ok(outcome) => all_ok &= outcome.success(),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    let state = gazegrammar::sim::narrate::state(world.machine(), world.engine().state());
+    let simulated = world.now_s();
+    let wall = started.elapsed().as_secs_f64();
+    print(Line {
+        time_s: simulated,
+        text: format!("done: {state}"),
+    });
+    // On stderr, so the narration stays the same run to run.
+    eprintln!("{simulated:.1} s simulated in {wall:.2} s");
+    if all_ok && world.engine().state() == world.machine().initial {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}

@@ -1,0 +1,153 @@
+//! The glue every session uses — live, simulated or replayed: gaze samples with the depth
+//! around them, head poses and detector frames in; 3D gaze, context, intent, one
+//! [`Observation`] per gaze sample, the engine, the executor and the devices out. Time is
+//! passed in with every input; nothing here reads a clock.
+
+mod depth_roi;
+mod recorder;
+
+pub use depth_roi::DepthRoi;
+pub use recorder::{NoRecorder, Record, Recorder};
+
+use crate::engine::{Arm, Engine, Event, Glove, Input, InputError};
+use crate::perception::Observation;
+use crate::perception::camera::Pixel;
+use crate::perception::depth::DepthWindow;
+use crate::perception::detections::{Classified, DetectionFrame};
+use crate::perception::eyetracker::GazeSample;
+use crate::perception::frames::{Base, Point3};
+use crate::perception::gaze3d::{GazeError, GazeRig};
+use crate::perception::grasp_classifier::GraspClassifier;
+use crate::perception::head_pose::{HeadTrack, PoseError, PoseSample};
+use crate::perception::observer::{NoDepth, Observer};
+use crate::perception::tracking::TrackingError;
+
+/// One running session: perception in front of the engine.
+pub struct Session<A: Arm, G: Glove, R: Recorder = NoRecorder> {
+    observer: Observer,
+    rig: GazeRig,
+    head: HeadTrack,
+    window: DepthWindow,
+    classifier: GraspClassifier,
+    engine: Engine<A, G>,
+    recorder: R,
+    last_gaze_error: Option<GazeError>,
+}
+
+impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
+    /// A session from its parts. The scene image is aligned to the depth image (the gaze
+    /// pixel is looked up in the depth image at the same place).
+    pub fn new(
+        observer: Observer,
+        rig: GazeRig,
+        head: HeadTrack,
+        window: DepthWindow,
+        classifier: GraspClassifier,
+        engine: Engine<A, G>,
+        recorder: R,
+    ) -> Self {
+        Session {
+            observer,
+            rig,
+            head,
+            window,
+            classifier,
+            engine,
+            recorder,
+            last_gaze_error: None,
+        }
+    }
+
+    /// The engine (state, devices).
+    pub fn engine(&self) -> &Engine<A, G> {
+        &self.engine
+    }
+
+    /// The observer (tracked objects).
+    pub fn observer(&self) -> &Observer {
+        &self.observer
+    }
+
+    /// The recorder.
+    pub fn recorder(&self) -> &R {
+        &self.recorder
+    }
+
+    /// Why the last gaze sample had no 3D point, if it had none.
+    pub fn last_gaze_error(&self) -> Option<&GazeError> {
+        self.last_gaze_error.as_ref()
+    }
+
+    /// A head pose from the motion capture.
+    pub fn on_head_pose(&mut self, pose: PoseSample) -> Result<(), PoseError> {
+        self.recorder.record(Record::HeadPose(&pose));
+        self.head.push(pose)
+    }
+
+    /// A detector frame.
+    pub fn on_detections(&mut self, frame: &DetectionFrame) -> Result<Classified, TrackingError> {
+        self.recorder.record(Record::Detections(frame));
+        self.observer.on_detections(frame)
+    }
+
+    /// The 3D gaze point of a sample, in the base frame, from the depth around it.
+    pub fn gaze_point(
+        &self,
+        sample: &GazeSample,
+        depth: &DepthRoi,
+    ) -> Result<Point3<Base>, GazeError> {
+        let pixel = scene_to_depth(sample);
+        let depth_m = depth.depth_at(pixel, &self.window)?;
+        let head_to_world = self.head.at(sample.time_s)?;
+        self.rig.to_base(pixel, depth_m, &head_to_world)
+    }
+
+    /// One gaze sample with the depth around it: its observation, handed to the engine.
+    /// The engine's events are appended to `events`.
+    pub fn on_gaze(
+        &mut self,
+        sample: &GazeSample,
+        depth: &DepthRoi,
+        events: &mut Vec<Event>,
+    ) -> Result<Observation, InputError> {
+        self.recorder.record(Record::Gaze(sample));
+        let point = match self.gaze_point(sample, depth) {
+            Ok(p) => {
+                self.last_gaze_error = None;
+                Some(p)
+            }
+            Err(e) => {
+                self.last_gaze_error = Some(e);
+                None
+            }
+        };
+        let observation = self.observer.on_gaze(sample, point, &NoDepth);
+        self.recorder.record(Record::Observation(&observation));
+        self.handle(&Input::Observation(observation), events)?;
+        Ok(observation)
+    }
+
+    /// A control-loop tick: the glove's grasp state is read and classified, then the engine
+    /// polls the devices and advances its plan.
+    pub fn tick(&mut self, time_s: f64, events: &mut Vec<Event>) -> Result<(), InputError> {
+        let state = self.classifier.update(&self.engine.glove().reading());
+        self.handle(&Input::Grasp { time_s, state }, events)?;
+        self.handle(&Input::Tick { time_s }, events)
+    }
+
+    /// Any other input (faults, emergency stop, reset).
+    pub fn handle(&mut self, input: &Input, events: &mut Vec<Event>) -> Result<(), InputError> {
+        let first = events.len();
+        self.engine.handle(input, events)?;
+        for event in &events[first..] {
+            self.recorder.record(Record::Event(event));
+        }
+        Ok(())
+    }
+}
+
+/// The depth-image pixel of a gaze sample: scene coordinates put (0, 0) at the image's
+/// corner, depth pixels at the centre of the top-left pixel.
+pub fn scene_to_depth(sample: &GazeSample) -> Pixel {
+    Pixel::new(sample.pixel.x_px - 0.5, sample.pixel.y_px - 0.5)
+}

@@ -1,0 +1,497 @@
+//! The simulated world in one loop: the scene, the user's head and eyes, the devices, the
+//! hand, and the real session (perception + engine + simulated UR10 and glove), stepped at
+//! the eye tracker's 60 Hz on a simulated clock.
+
+use nalgebra::Vector3;
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+
+use super::depth::SimDepthCamera;
+use super::detector::SimDetector;
+use super::eye::{self, SimEyeTracker};
+use super::mocap::SimMocap;
+use super::narrate::{Line, Narrator};
+use super::noise::{Noise, chance, gaussian};
+use super::rig::{self, SimHead};
+use super::scene::{Scene, SceneError, Solid};
+use crate::catalog::Catalog;
+use crate::drivers::sim::{
+    ArmCommand, GloveCommand, HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig,
+};
+use crate::engine::{
+    Aabb, Arm, Engine, EngineConfig, EngineError, Event, EventKind, KeepOut, SafetyLimits,
+};
+use crate::machine::Machine;
+use crate::perception::camera::Method;
+use crate::perception::depth::DepthWindow;
+use crate::perception::detections::LabelMap;
+use crate::perception::frames::{Base, Point3};
+use crate::perception::gaze3d::GazeRig;
+use crate::perception::grasp_classifier::{GraspCalibration, GraspClassifier};
+use crate::perception::head_pose::{HeadTrack, PoseLimits};
+use crate::perception::observer::{Observer, ObserverConfig};
+use crate::session::{NoRecorder, Session};
+
+/// The simulation's time step: one gaze sample, seconds.
+pub const STEP_S: f64 = 1.0 / eye::RATE_HZ;
+/// Where the user's palm is relative to the TCP, base frame (the per-user calibration).
+pub const PALM_OFFSET_M: [f64; 3] = [0.0, 0.0, -0.12];
+
+/// What a simulated session is made of.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimConfig {
+    /// Seed of every random stream.
+    pub seed: u64,
+    /// The subject (their eye-tracker bias and timing come from it).
+    pub subject: u64,
+    /// Noise levels.
+    pub noise: Noise,
+}
+
+/// Why a world cannot be built.
+#[derive(Debug, thiserror::Error)]
+pub enum WorldError {
+    /// The scene needs classes the catalogue lacks.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The engine refused its configuration or machine.
+    #[error("engine: {0:?}")]
+    Engine(EngineError),
+    /// The observer or depth configuration is invalid.
+    #[error("configuration: {0}")]
+    Config(String),
+    /// The engine refused an input (a bug of the simulator's clock).
+    #[error("input refused: {0}")]
+    Input(#[from] crate::engine::InputError),
+}
+
+/// The engine's configuration for the simulated set-up.
+pub fn engine_config() -> EngineConfig {
+    EngineConfig {
+        safety: SafetyLimits {
+            workspace: Aabb::new(Point3::new(0.2, -0.6, 0.05), Point3::new(1.0, 0.6, 0.8)),
+            keep_outs: vec![KeepOut {
+                name: "user's body".to_string(),
+                zone: Aabb::new(Point3::new(0.3, 0.45, -0.5), Point3::new(0.9, 1.2, 1.5)),
+            }],
+            max_speed_m_s: 0.5,
+            max_acceleration_m_s2: 2.0,
+            max_angular_speed_rad_s: 1.5,
+            max_angular_acceleration_rad_s2: 4.0,
+        },
+        grasp_offset_m: Vector3::from(PALM_OFFSET_M),
+        linear_acceleration_m_s2: 1.0,
+        angular_acceleration_rad_s2: 2.0,
+        step_timeout_margin_s: 2.0,
+        position_tolerance_m: 1e-3,
+        angle_tolerance_rad: 1e-3,
+    }
+}
+
+/// What the hand did, for judging the actions of a task.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HandLog {
+    /// At each glove close: the palm's distance to the nearest graspable surface, metres.
+    pub closes: Vec<f64>,
+    /// At each pour's first tilt: the palm's position.
+    pub pours: Vec<Point3<Base>>,
+    /// At each glove open: the palm's position.
+    pub opens: Vec<Point3<Base>>,
+    /// A held object slipped out.
+    pub slipped: bool,
+}
+
+/// The simulated world.
+pub struct World {
+    /// The real session on simulated devices.
+    pub session: Session<SimArm, SimGlove, NoRecorder>,
+    /// The table and the objects.
+    pub scene: Scene,
+    /// The catalogue.
+    pub catalog: Catalog,
+    /// What the hand did.
+    pub hand_log: HandLog,
+    /// Every engine event so far.
+    pub events: Vec<Event>,
+    /// The observation of the latest gaze sample.
+    pub last_observation: Option<crate::perception::Observation>,
+    head: SimHead,
+    eye: SimEyeTracker,
+    depth: SimDepthCamera,
+    detector: SimDetector,
+    mocap: SimMocap,
+    hand: HandContents,
+    held_offset: Vector3<f64>,
+    slip_at_s: Option<f64>,
+    noise: Noise,
+    rng: Pcg64,
+    step: u64,
+    glove_seen: usize,
+    arm_seen: usize,
+    narrator: Narrator,
+}
+
+fn stream(seed: u64, subject: u64, index: u64) -> Pcg64 {
+    Pcg64::seed_from_u64(
+        seed ^ subject.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            ^ index.wrapping_mul(0xD1B5_4A32_D192_ED03),
+    )
+}
+
+impl World {
+    /// A world with `classes` standing in random boxes, the machine and catalogue given.
+    pub fn new(
+        machine: Machine,
+        catalog: Catalog,
+        classes: &[&str],
+        config: &SimConfig,
+    ) -> Result<Self, WorldError> {
+        let mut layout = stream(config.seed, config.subject, 1);
+        let (scene, _) = Scene::random(&catalog, classes, &mut layout)?;
+        let camera = rig::camera();
+        let arm = SimArm::new(SimArmConfig::default());
+        let glove = SimGlove::new(SimGloveConfig {
+            seed: config.seed,
+            noise: if config.noise == Noise::off() {
+                0.0
+            } else {
+                0.05
+            },
+            ..SimGloveConfig::default()
+        });
+        let hand = glove.contents();
+        let engine = Engine::new(machine, catalog.clone(), engine_config(), arm, glove)
+            .map_err(WorldError::Engine)?;
+        let labels = LabelMap::from_objects(&catalog.objects)
+            .map_err(|e| WorldError::Config(format!("{e:?}")))?;
+        let observer = Observer::new(&ObserverConfig::default(), labels)
+            .map_err(|e| WorldError::Config(e.to_string()))?;
+        let rig = GazeRig {
+            camera,
+            method: Method::Pinhole,
+            camera_to_head: rig::camera_to_head(),
+            world_to_base: rig::base_to_world().inverse(),
+        };
+        let window =
+            DepthWindow::new(5, 0.1, 5.0).map_err(|e| WorldError::Config(e.to_string()))?;
+        let classifier = GraspClassifier::new(grasp_calibration());
+        let session = Session::new(
+            observer,
+            rig,
+            HeadTrack::new(PoseLimits::default()),
+            window,
+            classifier,
+            engine,
+            NoRecorder,
+        );
+        let noise = config.noise;
+        let mut head_rng = stream(config.seed, config.subject, 2);
+        Ok(World {
+            session,
+            scene,
+            catalog,
+            hand_log: HandLog::default(),
+            events: Vec::new(),
+            last_observation: None,
+            head: SimHead::new(noise.head_sway_m, &mut head_rng),
+            eye: SimEyeTracker::new(noise, camera, stream(config.seed, config.subject, 3)),
+            depth: SimDepthCamera::new(noise, camera, stream(config.seed, config.subject, 4)),
+            detector: SimDetector::new(noise, camera, stream(config.seed, config.subject, 5)),
+            mocap: SimMocap::new(noise, stream(config.seed, config.subject, 6)),
+            hand,
+            held_offset: Vector3::zeros(),
+            slip_at_s: None,
+            noise,
+            rng: stream(config.seed, config.subject, 7),
+            step: 0,
+            glove_seen: 0,
+            arm_seen: 0,
+            narrator: Narrator::default(),
+        })
+    }
+
+    /// Seconds on the simulated clock.
+    pub fn now_s(&self) -> f64 {
+        self.step as f64 * STEP_S
+    }
+
+    /// The engine.
+    pub fn engine(&self) -> &Engine<SimArm, SimGlove> {
+        self.session.engine()
+    }
+
+    /// The machine.
+    pub fn machine(&self) -> &Machine {
+        self.session.engine().machine()
+    }
+
+    /// The user's palm, base frame.
+    pub fn palm(&self) -> Point3<Base> {
+        Point3::from_vector(
+            self.engine().arm().pose().position.coords + Vector3::from(PALM_OFFSET_M),
+        )
+    }
+
+    /// The user's random stream (timing, choices).
+    pub fn rng(&mut self) -> &mut Pcg64 {
+        &mut self.rng
+    }
+
+    /// The eye tracker.
+    pub fn eye_tracker(&self) -> &SimEyeTracker {
+        &self.eye
+    }
+
+    /// The noise levels.
+    pub fn noise(&self) -> &Noise {
+        &self.noise
+    }
+
+    /// Turns the head so `aim` appears at image column `u_px`.
+    pub fn aim_head(&mut self, aim: &Point3<Base>, u_px: f64) {
+        self.head.aim(aim, u_px);
+    }
+
+    /// The true camera pose now.
+    pub fn camera_pose(
+        &self,
+    ) -> crate::perception::frames::Isometry<crate::perception::frames::Camera, Base> {
+        self.head.camera_to_base(self.now_s())
+    }
+
+    /// One 60 Hz step with the user fixating `gaze`; narration lines go to `out`.
+    pub fn step(
+        &mut self,
+        gaze: &Point3<Base>,
+        out: &mut dyn FnMut(Line),
+    ) -> Result<(), WorldError> {
+        self.step += 1;
+        let t = self.now_s();
+        let first_event = self.events.len();
+        for dt in [STEP_S / 2.0, 0.0] {
+            let pose = self.mocap.sample(t - dt, &self.head);
+            // A refused pose is simply not used; the head track says why on lookup.
+            let _ = self.session.on_head_pose(pose);
+        }
+        let camera = self.head.camera_to_base(t);
+        if self
+            .step
+            .is_multiple_of((eye::RATE_HZ / super::detector::RATE_HZ) as u64)
+        {
+            let frame = self.detector.frame(t, &self.scene, &camera);
+            let _ = self.session.on_detections(&frame);
+        }
+        let sample = self.eye.sample(t, gaze, &camera);
+        let roi = self.depth.roi(
+            &self.scene,
+            &camera,
+            crate::session::scene_to_depth(&sample),
+        );
+        self.last_observation = Some(self.session.on_gaze(&sample, &roi, &mut self.events)?);
+        self.update_hand(t, out);
+        self.session.tick(t, &mut self.events)?;
+        let machine = self.session.engine().machine();
+        for event in &self.events[first_event..] {
+            if let Some(line) = self.narrator.line(event, machine, &self.catalog) {
+                out(line);
+            }
+        }
+        Ok(())
+    }
+
+    /// Steps while `until` is false, at most `max_s`; the gaze point is recomputed each step.
+    pub fn run_until(
+        &mut self,
+        max_s: f64,
+        mut gaze: impl FnMut(&World) -> Point3<Base>,
+        mut until: impl FnMut(&World, &[Event]) -> bool,
+        out: &mut dyn FnMut(Line),
+    ) -> Result<bool, WorldError> {
+        let end = self.now_s() + max_s;
+        let first = self.events.len();
+        while self.now_s() < end {
+            let g = gaze(self);
+            self.step(&g, out)?;
+            if until(self, &self.events[first..]) {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+
+    /// The glove's and arm's new commands acted out on the objects; held objects follow the
+    /// palm.
+    fn update_hand(&mut self, t: f64, out: &mut dyn FnMut(Line)) {
+        let palm = self.palm();
+        let glove: Vec<GloveCommand> = self.engine().glove().commands()[self.glove_seen..].to_vec();
+        self.glove_seen += glove.len();
+        for command in glove {
+            match command {
+                GloveCommand::Close { .. } => self.close_hand(t, &palm, out),
+                GloveCommand::Open { .. } => self.open_hand(t, &palm, out),
+            }
+        }
+        let arm: Vec<ArmCommand> = self.engine().arm().inner().commands()[self.arm_seen..].to_vec();
+        self.arm_seen += arm.len();
+        for command in arm {
+            if let ArmCommand::RotateTool { rotation, .. } = command
+                && rotation.angle_rad > 0.0
+                && self.scene.things.iter().any(|th| th.held)
+            {
+                self.hand_log.pours.push(palm);
+                if chance(&mut self.rng, self.noise.pour_slip_rate) {
+                    self.slip_at_s = Some(t + 0.6);
+                } else if chance(&mut self.rng, self.noise.pour_turn_rate) {
+                    for thing in self.scene.things.iter_mut().filter(|th| th.held) {
+                        thing.upright = false;
+                    }
+                    out(Line {
+                        time_s: t,
+                        text: "world: the cup turns in the grasp".to_string(),
+                    });
+                }
+            }
+        }
+        if self.slip_at_s.is_some_and(|s| t >= s) {
+            self.slip_at_s = None;
+            self.hand_log.slipped = true;
+            self.put_down(&palm, false);
+            self.hand.set(None);
+            out(Line {
+                time_s: t,
+                text: "world: the cup slips out of the hand".to_string(),
+            });
+        }
+        let offset = self.held_offset;
+        for thing in self.scene.things.iter_mut().filter(|th| th.held) {
+            let shift = palm.coords + offset - thing.solid.centre();
+            thing.solid.translate(shift);
+        }
+    }
+
+    fn close_hand(&mut self, t: f64, palm: &Point3<Base>, out: &mut dyn FnMut(Line)) {
+        let graspable = self.catalog.objects.bit_index("G");
+        let nearest = self
+            .scene
+            .things
+            .iter()
+            .enumerate()
+            .filter(|(_, th)| {
+                let bits = self
+                    .catalog
+                    .objects
+                    .class(th.class)
+                    .map_or(0, |c| c.affordances.0);
+                graspable.is_some_and(|g| bits & (1 << g) != 0)
+            })
+            .map(|(i, th)| (i, surface_distance(&th.solid, palm)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        let Some((index, distance)) = nearest else {
+            return;
+        };
+        self.hand_log.closes.push(distance);
+        // Certain within 2 cm of the surface, impossible beyond 5 cm.
+        let reach = ((0.05 - distance) / 0.03).clamp(0.0, 1.0);
+        let p = reach * (1.0 - self.noise.grasp_failure_rate);
+        let success = p >= 1.0 || (p > 0.0 && self.rng.random_range(0.0..1.0) < p);
+        let text = if success {
+            let thing = &mut self.scene.things[index];
+            thing.held = true;
+            self.held_offset = thing.solid.centre() - palm.coords;
+            self.hand.set(Some(0.5));
+            format!(
+                "world: the hand closes on the {} ({:.1} cm from it)",
+                thing.label,
+                distance * 100.0
+            )
+        } else {
+            format!(
+                "world: the hand closes on nothing ({:.1} cm from the nearest object)",
+                distance * 100.0
+            )
+        };
+        out(Line { time_s: t, text });
+    }
+
+    fn open_hand(&mut self, t: f64, palm: &Point3<Base>, out: &mut dyn FnMut(Line)) {
+        self.hand_log.opens.push(*palm);
+        if self.scene.things.iter().any(|th| th.held) {
+            self.put_down(palm, true);
+            out(Line {
+                time_s: t,
+                text: "world: the hand opens and lets go".to_string(),
+            });
+        }
+        self.hand.set(None);
+    }
+
+    /// The held object comes to rest on the table under it.
+    fn put_down(&mut self, palm: &Point3<Base>, keep_upright: bool) {
+        let offset = self.held_offset;
+        for thing in self.scene.things.iter_mut().filter(|th| th.held) {
+            thing.held = false;
+            if !keep_upright {
+                thing.upright = false;
+            }
+            let c = palm.coords + offset;
+            let lowest = thing
+                .solid
+                .bounding_corners()
+                .iter()
+                .map(|p| p.z)
+                .fold(f64::INFINITY, f64::min);
+            let centre = thing.solid.centre();
+            thing
+                .solid
+                .translate(Vector3::new(c.x - centre.x, c.y - centre.y, -lowest));
+        }
+    }
+
+    /// Extra human delay before an act: 0.4 s plus the noise, never below 0.15 s.
+    pub fn reaction_s(&mut self) -> f64 {
+        let sd = self.noise.timing_sd_s;
+        (0.4 + gaussian(&mut self.rng, sd)).max(0.15)
+    }
+
+    /// True when the last events include a chosen transition.
+    pub fn chosen(events: &[Event]) -> bool {
+        events
+            .iter()
+            .any(|e| matches!(e.kind, EventKind::TransitionChosen { .. }))
+    }
+}
+
+/// The simulated glove's grasp-state thresholds.
+pub fn grasp_calibration() -> GraspCalibration {
+    GraspCalibration {
+        closed_tension_n: 2.0,
+        closed_voltage_v: 0.8,
+        holding_force_n: 1.0,
+        hysteresis: 0.2,
+    }
+}
+
+/// How far the palm is from the solid's surface (0 inside), metres.
+pub fn surface_distance(solid: &Solid, palm: &Point3<Base>) -> f64 {
+    let p = palm.coords;
+    match *solid {
+        Solid::Cylinder {
+            base,
+            radius_m,
+            height_m,
+        } => {
+            let radial = ((p.x - base.x).hypot(p.y - base.y) - radius_m).max(0.0);
+            let vertical = (base.z - p.z).max(p.z - base.z - height_m).max(0.0);
+            radial.hypot(vertical)
+        }
+        Solid::Sphere { centre, radius_m } => ((p - centre).norm() - radius_m).max(0.0),
+        Solid::Cuboid { min, max } => {
+            let d = Vector3::new(
+                (min.x - p.x).max(p.x - max.x).max(0.0),
+                (min.y - p.y).max(p.y - max.y).max(0.0),
+                (min.z - p.z).max(p.z - max.z).max(0.0),
+            );
+            d.norm()
+        }
+    }
+}
