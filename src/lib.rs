@@ -16,6 +16,7 @@
 pub mod catalog;
 pub mod drivers;
 pub mod engine;
+pub mod eval;
 pub mod grammar;
 pub mod machine;
 pub mod perception;

@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 
 mod check;
 mod demo;
+mod eval;
 mod export;
 mod fmt;
 mod graph;
@@ -32,6 +33,8 @@ enum Command {
     Fmt(fmt::FmtArgs),
     /// Run the paper's tasks in the simulated scene, narrating every step.
     Demo(demo::DemoArgs),
+    /// The paper's experiments on the simulated scene: `eval gaze`, `eval tasks`.
+    Eval(eval::EvalArgs),
     /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
     Ursim(ursim::UrsimArgs),
     /// Print the machine as a Graphviz or Mermaid diagram.
@@ -48,6 +51,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(&args),
         Command::Demo(args) => demo::run(&args),
+        Command::Eval(args) => eval::run(&args),
         Command::Ursim(args) => ursim::run(args),
         Command::Graph(args) => graph::run(&args),
         Command::Export(args) => export::run(&args),

@@ -11,7 +11,7 @@ pub use recorder::{NoRecorder, Record, Recorder};
 
 use crate::engine::{Arm, Engine, Event, Glove, Input, InputError};
 use crate::perception::Observation;
-use crate::perception::camera::Pixel;
+use crate::perception::camera::{Method, Pixel};
 use crate::perception::depth::DepthWindow;
 use crate::perception::detections::{Classified, DetectionFrame};
 use crate::perception::eyetracker::GazeSample;
@@ -96,10 +96,20 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
         sample: &GazeSample,
         depth: &DepthRoi,
     ) -> Result<Point3<Base>, GazeError> {
+        self.gaze_point_with(self.rig.method, sample, depth)
+    }
+
+    /// [`Session::gaze_point`] with another deprojection method (to compare methods).
+    pub fn gaze_point_with(
+        &self,
+        method: Method,
+        sample: &GazeSample,
+        depth: &DepthRoi,
+    ) -> Result<Point3<Base>, GazeError> {
         let pixel = scene_to_depth(sample);
         let depth_m = depth.depth_at(pixel, &self.window)?;
         let head_to_world = self.head.at(sample.time_s)?;
-        self.rig.to_base(pixel, depth_m, &head_to_world)
+        GazeRig { method, ..self.rig }.to_base(pixel, depth_m, &head_to_world)
     }
 
     /// One gaze sample with the depth around it: its observation, handed to the engine.

@@ -115,6 +115,11 @@ pub struct World {
     pub events: Vec<Event>,
     /// The observation of the latest gaze sample.
     pub last_observation: Option<crate::perception::Observation>,
+    /// The latest gaze sample and the depth that came with it.
+    pub last_input: Option<(
+        crate::perception::eyetracker::GazeSample,
+        crate::session::DepthRoi,
+    )>,
     head: SimHead,
     eye: SimEyeTracker,
     depth: SimDepthCamera,
@@ -193,6 +198,7 @@ impl World {
             hand_log: HandLog::default(),
             events: Vec::new(),
             last_observation: None,
+            last_input: None,
             head: SimHead::new(noise.head_sway_m, &mut head_rng),
             eye: SimEyeTracker::new(noise, camera, stream(config.seed, config.subject, 3)),
             depth: SimDepthCamera::new(noise, camera, stream(config.seed, config.subject, 4)),
@@ -288,6 +294,7 @@ impl World {
             crate::session::scene_to_depth(&sample),
         );
         self.last_observation = Some(self.session.on_gaze(&sample, &roi, &mut self.events)?);
+        self.last_input = Some((sample, roi));
         self.update_hand(t, out);
         self.session.tick(t, &mut self.events)?;
         let machine = self.session.engine().machine();

@@ -1,0 +1,6 @@
+//! The paper's two experiments on the simulated scene: 3D gaze accuracy (`gaze`) and the
+//! integrated system's task success (`tasks`), with their tables and SVG charts.
+
+pub mod gaze;
+pub mod svg;
+pub mod tasks;
