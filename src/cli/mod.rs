@@ -1,8 +1,6 @@
 //! The subcommands. Each lives in its own file and returns the process exit code:
 //! 0 success, 1 verification failure, 2 syntax, schema or I/O error.
 
-mod deproject;
-
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -10,6 +8,7 @@ use clap::{Parser, Subcommand};
 mod check;
 mod demo;
 mod eval;
+mod deproject;
 mod export;
 mod fmt;
 mod graph;
@@ -31,6 +30,8 @@ enum Command {
     Check(check::CheckArgs),
     /// Print the canonical form of a grammar, or check files are in it.
     Fmt(fmt::FmtArgs),
+    /// Deproject `u,v,depth` CSV rows on stdin to `x,y,z` camera-frame points on stdout.
+    Deproject(deproject::DeprojectArgs),
     /// Run the paper's tasks in the simulated scene, narrating every step.
     Demo(demo::DemoArgs),
     /// The paper's experiments on the simulated scene: `eval gaze`, `eval tasks`.
@@ -41,8 +42,6 @@ enum Command {
     Graph(graph::GraphArgs),
     /// Print the machine as a Promela model for the SPIN model checker.
     Export(export::ExportArgs),
-    /// Deproject `u,v,depth` CSV rows on stdin to `x,y,z` camera-frame points on stdout.
-    Deproject(deproject::DeprojectArgs),
 }
 
 /// Runs the parsed command.
@@ -50,11 +49,11 @@ pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(&args),
+        Command::Deproject(args) => deproject::run(args),
         Command::Demo(args) => demo::run(&args),
         Command::Eval(args) => eval::run(&args),
         Command::Ursim(args) => ursim::run(args),
         Command::Graph(args) => graph::run(&args),
         Command::Export(args) => export::run(&args),
-        Command::Deproject(args) => deproject::run(args),
     }
 }

@@ -1,7 +1,9 @@
 //! The eye tracker's scene-camera pixel mapped to the depth image. For a fixed rig the map
 //! between the two images is calibrated from point pairs, as in the paper's 3-point
 //! calibration: an affine map from 3 or more pairs, a homography from 4 or more (exact for a
-//! plane, such as the calibration board), with the RMS residual. With both cameras' models
+//! plane, such as the calibration board), with the RMS residual (which is 0 by construction
+//! at the minimum count: record one pair more to see how well the map fits). With both
+//! cameras' models
 //! and the extrinsics, [`RigMapping`] maps a pixel for an assumed distance instead.
 
 use nalgebra::{DMatrix, Matrix3, Vector3 as NVector3};
@@ -44,6 +46,9 @@ pub enum MappingError {
         /// `affine` or `homography`.
         kind: &'static str,
     },
+    /// The coordinates are too large to compute with.
+    #[error("the calibration pixel coordinates are too large to fit: are they pixels?")]
+    TooLarge,
     /// The mapped point lies at infinity (on the homography's horizon).
     #[error("pixel ({u}, {v}) maps to infinity under the homography")]
     AtInfinity {
@@ -221,9 +226,13 @@ fn finish(
         let m = map.apply(s)?;
         sum += (m.u - d.u).powi(2) + (m.v - d.v).powi(2);
     }
+    let rms_residual_px = (sum / pairs.len() as f64).sqrt();
+    if !rms_residual_px.is_finite() {
+        return Err(MappingError::TooLarge);
+    }
     Ok(Calibrated {
         map,
-        rms_residual_px: (sum / pairs.len() as f64).sqrt(),
+        rms_residual_px,
     })
 }
 
