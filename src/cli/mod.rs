@@ -7,8 +7,8 @@ use clap::{Parser, Subcommand};
 
 mod check;
 mod demo;
-mod eval;
 mod deproject;
+mod eval;
 mod export;
 mod fmt;
 mod graph;

@@ -36,6 +36,9 @@ impl Default for TaskExperiment {
     }
 }
 
+/// Successes and attempts per action, for each (task code, participant).
+pub type Counts = BTreeMap<(&'static str, usize), BTreeMap<Action, (usize, usize)>>;
+
 /// One trial.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TrialRecord {
@@ -100,9 +103,8 @@ pub fn run(
 impl TaskReport {
     /// Successes and attempts of each action per (task, subject); Reach1 counts a trial once
     /// (it succeeded if any of its attempts did).
-    pub fn counts(&self) -> BTreeMap<(&'static str, usize), BTreeMap<Action, (usize, usize)>> {
-        let mut table: BTreeMap<(&'static str, usize), BTreeMap<Action, (usize, usize)>> =
-            BTreeMap::new();
+    pub fn counts(&self) -> Counts {
+        let mut table = Counts::new();
         for t in &self.trials {
             let row = table.entry((t.outcome.task.code(), t.subject)).or_default();
             let mut seen: BTreeMap<Action, bool> = BTreeMap::new();
