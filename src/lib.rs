@@ -16,8 +16,11 @@
 pub mod catalog;
 pub mod drivers;
 pub mod engine;
+pub mod eval;
 pub mod grammar;
 pub mod machine;
 pub mod perception;
+pub mod session;
+pub mod sim;
 #[cfg(feature = "ur")]
 pub mod ursim;

@@ -6,7 +6,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod check;
+mod demo;
 mod deproject;
+mod eval;
 mod export;
 mod fmt;
 mod graph;
@@ -30,6 +32,10 @@ enum Command {
     Fmt(fmt::FmtArgs),
     /// Deproject `u,v,depth` CSV rows on stdin to `x,y,z` camera-frame points on stdout.
     Deproject(deproject::DeprojectArgs),
+    /// Run the paper's tasks in the simulated scene, narrating every step.
+    Demo(demo::DemoArgs),
+    /// The paper's experiments on the simulated scene: `eval gaze`, `eval tasks`.
+    Eval(eval::EvalArgs),
     /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
     Ursim(ursim::UrsimArgs),
     /// Print the machine as a Graphviz or Mermaid diagram.
@@ -44,6 +50,8 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(&args),
         Command::Deproject(args) => deproject::run(args),
+        Command::Demo(args) => demo::run(&args),
+        Command::Eval(args) => eval::run(&args),
         Command::Ursim(args) => ursim::run(args),
         Command::Graph(args) => graph::run(&args),
         Command::Export(args) => export::run(&args),
