@@ -11,12 +11,14 @@ use gazegrammar::drivers::sim::{
     SimGloveConfig,
 };
 use gazegrammar::engine::{
-    Aabb, Arm, ArmFault, Engine, EngineConfig, Event, EventKind, GloveFault, Input, KeepOut,
+    Aabb, Arm, ArmFault, Engine, EngineConfig, Event, EventKind, Glove, GloveFault, Input, KeepOut,
     SafetyLimits,
 };
 use gazegrammar::grammar::{SourceFile, parse};
 use gazegrammar::machine::{Machine, StateId, compile};
 use gazegrammar::perception::frames::{Base, Point3};
+use gazegrammar::perception::grasp::GraspState;
+use gazegrammar::perception::grasp_classifier::{GraspCalibration, GraspClassifier};
 use gazegrammar::perception::{GazedObject, Observation, Region};
 use nalgebra::Vector3;
 
@@ -30,6 +32,13 @@ pub fn grasp_offset() -> Vector3<f64> {
 
 pub fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The simulated glove's grasp-state calibration.
+pub fn calibration() -> GraspCalibration {
+    let path = root().join("tests/glove_data/grasp-calibration.yaml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    GraspCalibration::from_yaml(&path.display().to_string(), &text).unwrap()
 }
 
 pub fn catalog() -> Catalog {
@@ -106,8 +115,12 @@ pub struct World {
     pub hand: HandContents,
     pub arm_faults: FaultLine<ArmFault>,
     pub glove_faults: FaultLine<GloveFault>,
-    /// Feed the glove's true grasp state to the engine on every tick.
+    /// Classify the glove's reading and feed the grasp state to the engine on every tick.
     pub feed_grasp: bool,
+    /// The grasp-state classifier over the simulated glove's sensor readings.
+    pub classifier: GraspClassifier,
+    /// The last grasp state fed.
+    pub fed: Option<GraspState>,
     glove_commands_seen: usize,
 }
 
@@ -143,6 +156,8 @@ impl World {
             arm_faults,
             glove_faults,
             feed_grasp: true,
+            classifier: GraspClassifier::new(calibration()),
+            fed: None,
             glove_commands_seen: 0,
         }
     }
@@ -190,6 +205,15 @@ impl World {
         Point3::from_vector(self.engine.arm().pose().position.coords + grasp_offset())
     }
 
+    /// Feeds a grasp-state reading.
+    pub fn feed(&mut self, state: GraspState) {
+        self.fed = Some(state);
+        self.handle(Input::Grasp {
+            time_s: self.now,
+            state,
+        });
+    }
+
     pub fn handle(&mut self, input: Input) {
         self.engine.handle(&input, &mut self.events).unwrap();
     }
@@ -225,11 +249,8 @@ impl World {
         self.update_hand();
         self.handle(Input::Tick { time_s: self.now });
         if self.feed_grasp {
-            let observed = self.engine.glove().truth();
-            self.handle(Input::Grasp {
-                time_s: self.now,
-                state: observed,
-            });
+            let observed = self.classifier.update(&self.engine.glove().reading());
+            self.feed(observed);
         }
     }
 
