@@ -245,3 +245,29 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn an_invalid_configuration_is_refused() {
+    use gazegrammar::engine::{ConfigError, Engine, EngineError};
+    let catalog = engine_world::catalog();
+    let mut config = engine_world::config();
+    config.step_timeout_margin_s = f64::NAN;
+    let build = |config| {
+        let machine = engine_world::assist(&catalog);
+        let arm = gazegrammar::drivers::sim::SimArm::new(Default::default());
+        let glove = gazegrammar::drivers::sim::SimGlove::new(Default::default());
+        Engine::new(machine, catalog.clone(), config, arm, glove).map(|_| ())
+    };
+    assert_eq!(
+        build(config),
+        Err(EngineError::Config(ConfigError::NotPositive(
+            "step_timeout_margin_s"
+        )))
+    );
+    let mut config = engine_world::config();
+    config.safety.max_speed_m_s = -1.0;
+    assert!(matches!(
+        build(config),
+        Err(EngineError::Config(ConfigError::Safety(_)))
+    ));
+}

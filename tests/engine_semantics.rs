@@ -378,3 +378,53 @@ fn same_inputs_same_events() {
     assert!(a.0.len() > 20);
     assert_eq!(a, b);
 }
+
+#[test]
+fn dwelling_is_reported_before_the_intent() {
+    let mut world = World::paper();
+    world.tick();
+    let cup = world.class("cup");
+    let affordances = world.catalog.objects.class(cup).unwrap().affordances;
+    let dwell = gazegrammar::perception::Observation {
+        time_s: world.now,
+        gazed: Some(gazegrammar::perception::GazedObject {
+            track_id: 1,
+            class: cup,
+            affordances,
+            region: gazegrammar::perception::Region::Right,
+            target: Some(Point3::new(0.7, 0.2, 0.05)),
+        }),
+        intent: false,
+        dwell: 0.4,
+    };
+    world.handle(Input::Observation(dwell));
+    assert_eq!(
+        world.kinds(),
+        [&EventKind::Dwell {
+            track_id: 1,
+            class: cup,
+            progress: 0.4
+        }]
+    );
+    assert!(world.arm_commands().is_empty());
+}
+
+#[test]
+fn a_grammar_that_moves_the_arm_without_an_intent_is_refused() {
+    let catalog = engine_world::catalog();
+    let text = std::fs::read_to_string(engine_world::root().join("grammars/assist.grammar"))
+        .unwrap()
+        .replace(
+            "on grasp_lost from solid, vessel to empty",
+            "on grasp_lost from solid, vessel to idle do drop",
+        );
+    let machine = engine_world::machine_from(&text, &catalog);
+    let arm = gazegrammar::drivers::sim::SimArm::new(Default::default());
+    let glove = gazegrammar::drivers::sim::SimGlove::new(Default::default());
+    let built =
+        gazegrammar::engine::Engine::new(machine, catalog, engine_world::config(), arm, glove);
+    assert!(matches!(
+        built,
+        Err(gazegrammar::engine::EngineError::MovesWithoutIntent { .. })
+    ));
+}
