@@ -210,3 +210,21 @@ fn a_second_command_while_moving_is_busy() {
     arm.poll(0.2).unwrap();
     assert_eq!(arm.move_linear(0.2, &target, &SLOW), Err(ArmError::Busy));
 }
+
+#[test]
+fn reachability_is_checked_from_a_later_pose() {
+    let arm = arm();
+    let start = arm.pose();
+    let far = start.with_position(Point3::new(1.3, 0.0, 0.35));
+    let beyond = start.with_position(Point3::new(1.5, 0.0, 0.35));
+    let near = shifted(&start, 0.1, 0.0, 0.0);
+    assert_eq!(arm.check_reachable_from(&start, &near), Ok(()));
+    assert_eq!(
+        arm.check_reachable_from(&far, &near),
+        Err(ArmError::Unreachable(Unreachable::NoSolution))
+    );
+    assert_eq!(
+        arm.check_reachable_from(&near, &beyond),
+        Err(ArmError::Unreachable(Unreachable::NoSolution))
+    );
+}

@@ -150,6 +150,14 @@ pub trait Arm {
     /// kinematics, joint limits, and for wrappers their own limits); moves nothing.
     fn check_reachable(&self, target: &Pose) -> Result<(), ArmError>;
 
+    /// Whether a straight move from `from` (a pose the arm will be at, such as the end of an
+    /// earlier step of a plan) to `to` is possible; moves nothing. The default checks `to`
+    /// from the current pose; drivers that can plan from another pose override it.
+    fn check_reachable_from(&self, from: &Pose, to: &Pose) -> Result<(), ArmError> {
+        let _ = from;
+        self.check_reachable(to)
+    }
+
     /// Clears a latched fault (for example unlocks a protective stop) so the arm accepts
     /// commands again. An emergency stop is cleared only where the hardware allows it.
     fn clear_fault(&mut self, now_s: f64) -> Result<(), ArmError>;

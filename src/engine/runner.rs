@@ -386,10 +386,12 @@ impl<A: Arm, G: Glove> Engine<A, G> {
                     limits
                         .check_segment(&s.start, target)
                         .map_err(IgnoreReason::Unsafe)?;
-                    check_speed(l.speed_m_s, limits.max_speed_m_s, "speed (m/s)")?;
+                    limits
+                        .check_linear_limits(l)
+                        .map_err(IgnoreReason::Unsafe)?;
                     self.arm
                         .inner()
-                        .check_reachable(target)
+                        .check_reachable_from(&s.start, target)
                         .map_err(IgnoreReason::Unreachable)?;
                 }
                 Primitive::RotateTool {
@@ -400,14 +402,12 @@ impl<A: Arm, G: Glove> Engine<A, G> {
                     limits
                         .check_rotation(&s.start, rotation)
                         .map_err(IgnoreReason::Unsafe)?;
-                    check_speed(
-                        l.speed_rad_s,
-                        limits.max_angular_speed_rad_s,
-                        "angular speed (rad/s)",
-                    )?;
+                    limits
+                        .check_angular_limits(l)
+                        .map_err(IgnoreReason::Unsafe)?;
                     self.arm
                         .inner()
-                        .check_reachable(target)
+                        .check_reachable_from(&s.start, target)
                         .map_err(IgnoreReason::Unreachable)?;
                 }
                 Primitive::GloveClose { .. } | Primitive::GloveOpen | Primitive::Wait { .. } => {}
@@ -673,19 +673,5 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         self.reconcile(now, events);
         let state = self.state;
         self.enter(now, state, false, events);
-    }
-}
-
-fn check_speed(requested: f64, limit: f64, quantity: &'static str) -> Result<(), IgnoreReason> {
-    if requested.is_finite() && requested > 0.0 && requested <= limit {
-        Ok(())
-    } else {
-        Err(IgnoreReason::Unsafe(
-            super::safety::SafetyViolation::AboveLimit {
-                quantity,
-                requested,
-                limit,
-            },
-        ))
     }
 }

@@ -168,7 +168,8 @@ impl SafetyLimits {
         Ok(())
     }
 
-    fn check_linear_limits(&self, limits: &LinearLimits) -> Result<(), SafetyViolation> {
+    /// Checks a linear move's commanded speed and acceleration against the limits.
+    pub fn check_linear_limits(&self, limits: &LinearLimits) -> Result<(), SafetyViolation> {
         check_limit("speed (m/s)", limits.speed_m_s, self.max_speed_m_s)?;
         check_limit(
             "acceleration (m/s²)",
@@ -177,7 +178,8 @@ impl SafetyLimits {
         )
     }
 
-    fn check_angular_limits(&self, limits: &AngularLimits) -> Result<(), SafetyViolation> {
+    /// Checks a rotation's commanded angular speed and acceleration against the limits.
+    pub fn check_angular_limits(&self, limits: &AngularLimits) -> Result<(), SafetyViolation> {
         check_limit(
             "angular speed (rad/s)",
             limits.speed_rad_s,
@@ -292,6 +294,11 @@ impl<A: Arm> Arm for SafeArm<A> {
     fn check_reachable(&self, target: &Pose) -> Result<(), ArmError> {
         self.limits.check_segment(&self.inner.pose(), target)?;
         self.inner.check_reachable(target)
+    }
+
+    fn check_reachable_from(&self, from: &Pose, to: &Pose) -> Result<(), ArmError> {
+        self.limits.check_segment(from, to)?;
+        self.inner.check_reachable_from(from, to)
     }
 
     fn clear_fault(&mut self, now_s: f64) -> Result<(), ArmError> {

@@ -190,13 +190,18 @@ impl SimArm {
     /// Checks that the path can be followed from the current joints: every checked point has
     /// an IK solution within the joint limits, the joints move continuously, and (when the
     /// path speed is known, in path fractions per second) no joint exceeds its speed limit.
-    fn check_path(&self, path: &Path, max_u_speed: Option<f64>) -> Result<Joints, Unreachable> {
+    fn check_path(
+        &self,
+        start: &Joints,
+        path: &Path,
+        max_u_speed: Option<f64>,
+    ) -> Result<Joints, Unreachable> {
         let (length, angle) = path.extent();
         let pieces = ((length / CHECK_STEP_M).max(angle / CHECK_STEP_RAD).ceil() as usize)
             .clamp(1, MAX_CHECKS);
         // The end first, so a target out of reach is reported as such.
-        self.solve_near(&path.pose_at(1.0), &self.joints)?;
-        let mut joints = self.joints;
+        self.solve_near(&path.pose_at(1.0), start)?;
+        let mut joints = *start;
         for i in 1..=pieces {
             let u = i as f64 / pieces as f64;
             let next = self.solve_near(&path.pose_at(u), &joints)?;
@@ -259,7 +264,7 @@ impl SimArm {
             // Nothing to do: already there.
             return Ok(());
         }
-        self.check_path(&path, Some(u_speed))
+        self.check_path(&self.joints, &path, Some(u_speed))
             .map_err(ArmError::Unreachable)?;
         self.motion = Some(Motion {
             path,
@@ -410,11 +415,21 @@ impl Arm for SimArm {
         if !target.is_finite() {
             return Err(ArmError::InvalidCommand("target pose is not finite"));
         }
+        self.check_reachable_from(&self.pose, target)
+    }
+
+    fn check_reachable_from(&self, from: &Pose, to: &Pose) -> Result<(), ArmError> {
+        if !(from.is_finite() && to.is_finite()) {
+            return Err(ArmError::InvalidCommand("pose is not finite"));
+        }
+        let start = self
+            .solve_near(from, &self.joints)
+            .map_err(ArmError::Unreachable)?;
         let path = Path::Line {
-            from: self.pose,
-            to: *target,
+            from: *from,
+            to: *to,
         };
-        self.check_path(&path, None)
+        self.check_path(&start, &path, None)
             .map(|_| ())
             .map_err(ArmError::Unreachable)
     }
