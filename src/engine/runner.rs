@@ -3,20 +3,23 @@
 
 use thiserror::Error;
 
-use super::arm::{Arm, ArmStatus};
+mod recovery;
+mod take;
+
+use super::arm::Arm;
 use super::config::{ConfigError, EngineConfig};
-use super::event::{DeviceFault, Event, EventKind, FaultReason, IgnoreReason};
+use super::event::{Event, EventKind, FaultReason, IgnoreReason};
 use super::executor::{Executor, ExecutorConfig, Progress};
-use super::glove::{Glove, GloveStatus};
+use super::glove::Glove;
 use super::input::{Input, InputError};
-use super::plan::{self, Plan, PlanContext, PlanError, Primitive};
+use super::plan::Plan;
 use super::safety::SafeArm;
 use super::step;
-use crate::catalog::{Catalog, ClassId, HoldsChange};
+use crate::catalog::{Catalog, ClassId};
 use crate::grammar::span::Span;
-use crate::machine::{Machine, StateId, Stimulus, TransitionId, Trigger};
+use crate::machine::{Machine, StateId, TransitionId, Trigger};
+use crate::perception::Observation;
 use crate::perception::grasp::GraspState;
-use crate::perception::{GazedObject, Observation};
 
 /// Why an engine cannot be built from a machine, a catalogue and a configuration.
 #[derive(Clone, Debug, PartialEq, Error)]
@@ -221,14 +224,6 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         events.push(Event { time_s, kind });
     }
 
-    /// Drops any running plan, tells the arm to stop and reports the fault: every fault
-    /// event comes with a stop.
-    fn report_fault(&mut self, now: f64, reason: FaultReason, events: &mut Vec<Event>) {
-        // Best effort: the fault is reported whether or not the arm accepts the stop.
-        let _ = self.executor.cancel(now, &mut self.arm);
-        Self::push(events, now, EventKind::Fault { reason });
-    }
-
     fn observe(&mut self, o: &Observation, events: &mut Vec<Event>) {
         let now = o.time_s;
         if let (Some(g), true) = (&o.gazed, o.dwell > 0.0) {
@@ -259,178 +254,6 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         match step::choose(&self.machine, self.state, &step::intent_stimulus(&gazed)) {
             Ok(t) => self.take(now, t, Some(&gazed), events),
             Err(reason) => Self::push(events, now, EventKind::IntentIgnored { reason }),
-        }
-    }
-
-    /// The fault the arm or the glove reports, if any.
-    fn device_fault(&self) -> Option<DeviceFault> {
-        if let ArmStatus::Fault(f) = self.arm.status() {
-            return Some(DeviceFault::Arm(f));
-        }
-        if let GloveStatus::Fault(f) = self.glove.status() {
-            return Some(DeviceFault::Glove(f));
-        }
-        None
-    }
-
-    /// Checks and starts a transition. Moving plans are checked against the safety limits
-    /// and the arm's reach before anything is reported as chosen.
-    fn take(
-        &mut self,
-        now: f64,
-        id: TransitionId,
-        gazed: Option<&GazedObject>,
-        events: &mut Vec<Event>,
-    ) {
-        let Some(transition) = self.machine.transitions.get(id.0) else {
-            return;
-        };
-        if !matches!(transition.trigger, Trigger::Intent { .. }) {
-            if self.automatic_budget == 0 {
-                self.report_fault(now, FaultReason::AutomaticLoop(self.state), events);
-                return;
-            }
-            self.automatic_budget -= 1;
-        }
-        let plan = match self.build_plan(id, gazed) {
-            Ok(plan) => plan,
-            Err(e) => {
-                let reason = match e {
-                    PlanError::TargetMissing { .. } | PlanError::TargetNotFinite => {
-                        IgnoreReason::TargetMissing(e)
-                    }
-                    _ => IgnoreReason::InvalidPlan(e),
-                };
-                Self::push(events, now, EventKind::IntentIgnored { reason });
-                return;
-            }
-        };
-        if let Err(reason) = self.check_plan(&plan) {
-            Self::push(events, now, EventKind::IntentIgnored { reason });
-            return;
-        }
-        let to = transition.to;
-        Self::push(
-            events,
-            now,
-            EventKind::TransitionChosen {
-                transition: id,
-                from: self.state,
-                to,
-                span: transition.span.clone(),
-            },
-        );
-        if plan.steps.is_empty() {
-            self.apply_changes(id, gazed.map(|g| g.class));
-            self.enter(now, to, true, events);
-            return;
-        }
-        let steps = plan.steps.len();
-        if self.executor.start(plan).is_err() {
-            Self::push(
-                events,
-                now,
-                EventKind::IntentIgnored {
-                    reason: IgnoreReason::Busy,
-                },
-            );
-            return;
-        }
-        let automatic = !matches!(transition.trigger, Trigger::Intent { .. });
-        self.mode = Mode::Running {
-            transition: id,
-            to,
-            gazed: gazed.map(|g| g.class),
-            automatic,
-        };
-        Self::push(
-            events,
-            now,
-            EventKind::PlanStarted {
-                transition: id,
-                steps,
-            },
-        );
-        // An intent's plan starts at once; an automatic one at the next tick, so a failing
-        // recovery cannot recurse into another.
-        if !automatic {
-            self.tick(now, events);
-        }
-    }
-
-    fn build_plan(&self, id: TransitionId, gazed: Option<&GazedObject>) -> Result<Plan, PlanError> {
-        let start = self.arm.pose();
-        let held = self.held.and_then(|c| self.catalog.objects.class(c));
-        let tip_base = step::tip_offset_base(&self.config.grasp_offset_m, held);
-        let ctx = PlanContext {
-            catalog: &self.catalog,
-            config: &self.config,
-            start,
-            gaze: gazed.and_then(|g| g.target),
-            tip_m: start.rotation.inverse() * tip_base,
-        };
-        let actions = self
-            .machine
-            .transitions
-            .get(id.0)
-            .map_or(&[][..], |t| &t.actions[..]);
-        plan::build(id, actions, &ctx)
-    }
-
-    /// Every arm step of the plan within the safety limits and reachable.
-    fn check_plan(&self, plan: &Plan) -> Result<(), IgnoreReason> {
-        let limits = self.arm.limits();
-        for s in &plan.steps {
-            match &s.primitive {
-                Primitive::MoveLinear { target, limits: l } => {
-                    limits
-                        .check_segment(&s.start, target)
-                        .map_err(IgnoreReason::Unsafe)?;
-                    limits
-                        .check_linear_limits(l)
-                        .map_err(IgnoreReason::Unsafe)?;
-                    self.arm
-                        .inner()
-                        .check_reachable_from(&s.start, target)
-                        .map_err(IgnoreReason::Unreachable)?;
-                }
-                Primitive::RotateTool {
-                    rotation,
-                    limits: l,
-                    target,
-                } => {
-                    limits
-                        .check_rotation(&s.start, rotation)
-                        .map_err(IgnoreReason::Unsafe)?;
-                    limits
-                        .check_angular_limits(l)
-                        .map_err(IgnoreReason::Unsafe)?;
-                    self.arm
-                        .inner()
-                        .check_reachable_from(&s.start, target)
-                        .map_err(IgnoreReason::Unreachable)?;
-                }
-                Primitive::GloveClose { .. } | Primitive::GloveOpen | Primitive::Wait { .. } => {}
-            }
-        }
-        Ok(())
-    }
-
-    /// Records what the transition's actions change in what the hand holds.
-    fn apply_changes(&mut self, id: TransitionId, gazed: Option<ClassId>) {
-        let Some(t) = self.machine.transitions.get(id.0) else {
-            return;
-        };
-        for call in &t.actions {
-            match self
-                .catalog
-                .action(&call.name)
-                .and_then(|a| a.changes.holds)
-            {
-                Some(HoldsChange::Gazed) => self.held = gazed,
-                Some(HoldsChange::Nothing) => self.held = None,
-                None => {}
-            }
         }
     }
 
@@ -526,152 +349,5 @@ impl<A: Arm, G: Glove> Engine<A, G> {
                 self.fail_and_recover(now, reason, !automatic, events);
             }
         }
-    }
-
-    /// Reports an arm fault that happens while no plan runs, once.
-    fn watch_arm(&mut self, now: f64, events: &mut Vec<Event>) {
-        match self.arm.status() {
-            ArmStatus::Fault(f) if !self.is_busy() => {
-                if !self.arm_fault_reported {
-                    self.arm_fault_reported = true;
-                    self.fail(now, FaultReason::Arm(f), events);
-                }
-            }
-            ArmStatus::Fault(_) => {}
-            _ => self.arm_fault_reported = false,
-        }
-    }
-
-    /// A failure: stop the arm, report, set the state that matches the glove, fire the
-    /// grammar's `action_failed` transition if it has one, run entry transitions.
-    fn fail(&mut self, now: f64, reason: FaultReason, events: &mut Vec<Event>) {
-        self.fail_and_recover(now, reason, true, events);
-    }
-
-    /// As [`fail`](Self::fail); without `recover` (a recovery plan itself failed) the state is
-    /// reconciled and nothing more starts.
-    fn fail_and_recover(
-        &mut self,
-        now: f64,
-        reason: FaultReason,
-        recover: bool,
-        events: &mut Vec<Event>,
-    ) {
-        let halted = self.mode == Mode::Halted;
-        if !halted {
-            self.mode = Mode::Ready;
-        }
-        if let ArmStatus::Fault(_) = self.arm.status() {
-            self.arm_fault_reported = true;
-        }
-        self.report_fault(now, reason, events);
-        if halted {
-            return;
-        }
-        self.reconcile(now, events);
-        if !recover {
-            return;
-        }
-        if let Some(t) = self.machine.fire(self.state, &Stimulus::ActionFailed) {
-            self.recover(now, t, events);
-        } else {
-            let state = self.state;
-            self.enter(now, state, false, events);
-        }
-    }
-
-    fn recover(&mut self, now: f64, t: TransitionId, events: &mut Vec<Event>) {
-        let span = self.machine.transitions[t.0].span.clone();
-        Self::push(
-            events,
-            now,
-            EventKind::Recovery {
-                transition: t,
-                span,
-            },
-        );
-        self.take(now, t, None, events);
-    }
-
-    /// Sets the state that matches the last glove reading.
-    fn reconcile(&mut self, now: f64, events: &mut Vec<Event>) {
-        let Some(observed) = self.grasp else {
-            return;
-        };
-        let held_bits = self
-            .held
-            .and_then(|c| self.catalog.objects.class(c))
-            .map(|c| c.affordances);
-        match step::matching_state(&self.machine, self.state, observed, held_bits) {
-            Some(to) if to != self.state => {
-                let from = self.state;
-                Self::push(
-                    events,
-                    now,
-                    EventKind::StateReconciled { from, to, observed },
-                );
-                self.state = to;
-                if !step::holds_object(&self.machine.states[to.0]) {
-                    self.held = None;
-                }
-            }
-            Some(_) => {}
-            None => self.report_fault(now, FaultReason::NoMatchingState(observed), events),
-        }
-    }
-
-    fn grasp_read(&mut self, now: f64, observed: GraspState, events: &mut Vec<Event>) {
-        self.grasp = Some(observed);
-        if self.mode == Mode::Ready {
-            self.check_grasp(now, events);
-        }
-    }
-
-    /// Compares the last glove reading with the state: `grasp_lost` when an object is lost,
-    /// a fault and a reconciled state when the reading contradicts the state.
-    fn check_grasp(&mut self, now: f64, events: &mut Vec<Event>) {
-        let Some(observed) = self.grasp else {
-            return;
-        };
-        let state = &self.machine.states[self.state.0];
-        if step::agrees(state, observed) {
-            return;
-        }
-        if step::holds_object(state)
-            && observed == GraspState::ClosedEmpty
-            && let Some(t) = self.machine.fire(self.state, &Stimulus::GraspLost)
-        {
-            self.recover(now, t, events);
-            return;
-        }
-        let reason = FaultReason::GloveContradicts {
-            state: self.state,
-            observed,
-        };
-        self.fail(now, reason, events);
-    }
-
-    fn emergency_stop(&mut self, now: f64, events: &mut Vec<Event>) {
-        let _ = self.executor.cancel(now, &mut self.arm);
-        self.mode = Mode::Halted;
-        Self::push(events, now, EventKind::Halted);
-    }
-
-    /// An explicit reset: clears a latched arm fault, lifts the halt, sets the state that
-    /// matches the glove. Ignored while a plan runs.
-    fn reset(&mut self, now: f64, events: &mut Vec<Event>) {
-        if self.is_busy() {
-            return;
-        }
-        if let Err(e) = self.arm.clear_fault(now) {
-            self.report_fault(now, FaultReason::ArmDriver(e), events);
-            return;
-        }
-        self.arm_fault_reported = false;
-        self.mode = Mode::Ready;
-        Self::push(events, now, EventKind::Reset);
-        self.reconcile(now, events);
-        let state = self.state;
-        self.enter(now, state, false, events);
     }
 }

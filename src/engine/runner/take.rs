@@ -1,0 +1,190 @@
+//! Taking a transition: build its plan, check every arm step against the safety limits and
+//! the arm's reach, then report it as chosen and start it.
+
+use super::{Engine, Mode};
+use crate::catalog::{ClassId, HoldsChange};
+use crate::engine::arm::{Arm, ArmStatus};
+use crate::engine::event::{DeviceFault, Event, EventKind, FaultReason, IgnoreReason};
+use crate::engine::glove::{Glove, GloveStatus};
+use crate::engine::plan::{self, Plan, PlanContext, PlanError, Primitive};
+use crate::engine::step;
+use crate::machine::{TransitionId, Trigger};
+use crate::perception::GazedObject;
+
+impl<A: Arm, G: Glove> Engine<A, G> {
+    /// The fault the arm or the glove reports, if any.
+    pub(super) fn device_fault(&self) -> Option<DeviceFault> {
+        if let ArmStatus::Fault(f) = self.arm.status() {
+            return Some(DeviceFault::Arm(f));
+        }
+        if let GloveStatus::Fault(f) = self.glove.status() {
+            return Some(DeviceFault::Glove(f));
+        }
+        None
+    }
+
+    /// Checks and starts a transition. Moving plans are checked against the safety limits
+    /// and the arm's reach before anything is reported as chosen.
+    pub(super) fn take(
+        &mut self,
+        now: f64,
+        id: TransitionId,
+        gazed: Option<&GazedObject>,
+        events: &mut Vec<Event>,
+    ) {
+        let Some(transition) = self.machine.transitions.get(id.0) else {
+            return;
+        };
+        if !matches!(transition.trigger, Trigger::Intent { .. }) {
+            if self.automatic_budget == 0 {
+                self.report_fault(now, FaultReason::AutomaticLoop(self.state), events);
+                return;
+            }
+            self.automatic_budget -= 1;
+        }
+        let plan = match self.build_plan(id, gazed) {
+            Ok(plan) => plan,
+            Err(e) => {
+                let reason = match e {
+                    PlanError::TargetMissing { .. } | PlanError::TargetNotFinite => {
+                        IgnoreReason::TargetMissing(e)
+                    }
+                    _ => IgnoreReason::InvalidPlan(e),
+                };
+                Self::push(events, now, EventKind::IntentIgnored { reason });
+                return;
+            }
+        };
+        if let Err(reason) = self.check_plan(&plan) {
+            Self::push(events, now, EventKind::IntentIgnored { reason });
+            return;
+        }
+        let to = transition.to;
+        Self::push(
+            events,
+            now,
+            EventKind::TransitionChosen {
+                transition: id,
+                from: self.state,
+                to,
+                span: transition.span.clone(),
+            },
+        );
+        if plan.steps.is_empty() {
+            self.apply_changes(id, gazed.map(|g| g.class));
+            self.enter(now, to, true, events);
+            return;
+        }
+        let steps = plan.steps.len();
+        if self.executor.start(plan).is_err() {
+            Self::push(
+                events,
+                now,
+                EventKind::IntentIgnored {
+                    reason: IgnoreReason::Busy,
+                },
+            );
+            return;
+        }
+        let automatic = !matches!(transition.trigger, Trigger::Intent { .. });
+        self.mode = Mode::Running {
+            transition: id,
+            to,
+            gazed: gazed.map(|g| g.class),
+            automatic,
+        };
+        Self::push(
+            events,
+            now,
+            EventKind::PlanStarted {
+                transition: id,
+                steps,
+            },
+        );
+        // An intent's plan starts at once; an automatic one at the next tick, so a failing
+        // recovery cannot recurse into another.
+        if !automatic {
+            self.tick(now, events);
+        }
+    }
+
+    pub(super) fn build_plan(
+        &self,
+        id: TransitionId,
+        gazed: Option<&GazedObject>,
+    ) -> Result<Plan, PlanError> {
+        let start = self.arm.pose();
+        let held = self.held.and_then(|c| self.catalog.objects.class(c));
+        let tip_base = step::tip_offset_base(&self.config.grasp_offset_m, held);
+        let ctx = PlanContext {
+            catalog: &self.catalog,
+            config: &self.config,
+            start,
+            gaze: gazed.and_then(|g| g.target),
+            tip_m: start.rotation.inverse() * tip_base,
+        };
+        let actions = self
+            .machine
+            .transitions
+            .get(id.0)
+            .map_or(&[][..], |t| &t.actions[..]);
+        plan::build(id, actions, &ctx)
+    }
+
+    /// Every arm step of the plan within the safety limits and reachable.
+    pub(super) fn check_plan(&self, plan: &Plan) -> Result<(), IgnoreReason> {
+        let limits = self.arm.limits();
+        for s in &plan.steps {
+            match &s.primitive {
+                Primitive::MoveLinear { target, limits: l } => {
+                    limits
+                        .check_segment(&s.start, target)
+                        .map_err(IgnoreReason::Unsafe)?;
+                    limits
+                        .check_linear_limits(l)
+                        .map_err(IgnoreReason::Unsafe)?;
+                    self.arm
+                        .inner()
+                        .check_reachable_from(&s.start, target)
+                        .map_err(IgnoreReason::Unreachable)?;
+                }
+                Primitive::RotateTool {
+                    rotation,
+                    limits: l,
+                    target,
+                } => {
+                    limits
+                        .check_rotation(&s.start, rotation)
+                        .map_err(IgnoreReason::Unsafe)?;
+                    limits
+                        .check_angular_limits(l)
+                        .map_err(IgnoreReason::Unsafe)?;
+                    self.arm
+                        .inner()
+                        .check_reachable_from(&s.start, target)
+                        .map_err(IgnoreReason::Unreachable)?;
+                }
+                Primitive::GloveClose { .. } | Primitive::GloveOpen | Primitive::Wait { .. } => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// Records what the transition's actions change in what the hand holds.
+    pub(super) fn apply_changes(&mut self, id: TransitionId, gazed: Option<ClassId>) {
+        let Some(t) = self.machine.transitions.get(id.0) else {
+            return;
+        };
+        for call in &t.actions {
+            match self
+                .catalog
+                .action(&call.name)
+                .and_then(|a| a.changes.holds)
+            {
+                Some(HoldsChange::Gazed) => self.held = gazed,
+                Some(HoldsChange::Nothing) => self.held = None,
+                None => {}
+            }
+        }
+    }
+}
