@@ -348,7 +348,9 @@ fn a_plan_run_without_the_engine_is_still_refused_by_the_safety_layer() {
     });
     executor.start(plan).unwrap();
     let mut progress = Vec::new();
-    executor.poll(0.0, &mut arm, &mut glove, &mut progress);
+    executor
+        .poll(0.0, &mut arm, &mut glove, &mut progress)
+        .unwrap();
     assert!(
         matches!(
             &progress[..],
@@ -367,4 +369,40 @@ fn a_plan_run_without_the_engine_is_still_refused_by_the_safety_layer() {
             .iter()
             .any(|c| matches!(c, ArmCommand::MoveLinear { .. }))
     );
+}
+
+#[test]
+fn a_drifting_driver_while_idle_is_a_fault_of_the_engine() {
+    // The driver moves on its own (a leftover program) while the engine runs no plan.
+    let catalog = engine_world::catalog();
+    let machine = engine_world::assist(&catalog);
+    let mut sim = SimArm::new(SimArmConfig::default());
+    let out = sim.pose().with_position(Point3::new(0.6, 0.0, 0.95));
+    sim.move_linear(0.0, &out, &OK_SPEED).unwrap();
+    let glove = SimGlove::new(SimGloveConfig::default());
+    let mut engine =
+        gazegrammar::engine::Engine::new(machine, catalog, engine_world::config(), sim, glove)
+            .unwrap();
+    let mut events = Vec::new();
+    for i in 1..400 {
+        let input = gazegrammar::engine::Input::Tick {
+            time_s: i as f64 * 0.01,
+        };
+        engine.handle(&input, &mut events).unwrap();
+    }
+    let faults: Vec<_> = events
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::Fault { .. }))
+        .collect();
+    assert_eq!(faults.len(), 1, "{events:?}");
+    assert!(matches!(
+        &faults[0].kind,
+        EventKind::Fault {
+            reason: gazegrammar::engine::FaultReason::ArmDriver(ArmError::Refused(
+                SafetyViolation::OutsideWorkspace { .. }
+            ))
+        }
+    ));
+    assert_eq!(engine.arm().status(), ArmStatus::Steady);
+    assert!(engine.arm().pose().position.z() < 0.81);
 }

@@ -125,18 +125,19 @@ impl Executor {
     }
 
     /// Polls the devices, then advances the plan: finishes the current step if it is done,
-    /// issues the next one, fails the plan on an error, a fault or a timeout.
+    /// issues the next one, fails the plan on an error, a fault or a timeout. With no plan
+    /// running, returns the arm driver's poll error, if any (with a plan, it fails the plan).
     pub fn poll(
         &mut self,
         now_s: f64,
         arm: &mut dyn Arm,
         glove: &mut dyn Glove,
         progress: &mut Vec<Progress>,
-    ) {
+    ) -> Result<(), ArmError> {
         let arm_polled = arm.poll(now_s);
         let glove_polled = glove.poll(now_s);
         let Some(running) = self.running.as_mut() else {
-            return;
+            return arm_polled.map(|_| ());
         };
         let outcome = advance(
             running,
@@ -163,6 +164,7 @@ impl Executor {
                 progress.push(Progress::PlanFailed { index, failure });
             }
         }
+        Ok(())
     }
 }
 

@@ -280,13 +280,14 @@ impl<A: Arm, G: Glove> Engine<A, G> {
     fn tick(&mut self, now: f64, events: &mut Vec<Event>) {
         let mut progress = std::mem::take(&mut self.progress);
         progress.clear();
-        self.executor
+        let polled = self
+            .executor
             .poll(now, &mut self.arm, &mut self.glove, &mut progress);
         for p in progress.drain(..) {
             self.on_progress(now, p, events);
         }
         self.progress = progress;
-        self.watch_arm(now, events);
+        self.watch_arm(now, polled, events);
     }
 
     fn on_progress(&mut self, now: f64, p: Progress, events: &mut Vec<Event>) {

@@ -2,7 +2,7 @@
 //! reads; the grammar's failure transitions fire; the emergency stop halts until a reset.
 
 use super::{Engine, Mode};
-use crate::engine::arm::{Arm, ArmStatus};
+use crate::engine::arm::{Arm, ArmError, ArmStatus};
 use crate::engine::event::{Event, EventKind, FaultReason};
 use crate::engine::glove::Glove;
 use crate::engine::step;
@@ -18,17 +18,27 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         Self::push(events, now, EventKind::Fault { reason });
     }
 
-    /// Reports an arm fault that happens while no plan runs, once.
-    pub(super) fn watch_arm(&mut self, now: f64, events: &mut Vec<Event>) {
-        match self.arm.status() {
-            ArmStatus::Fault(f) if !self.is_busy() => {
-                if !self.arm_fault_reported {
-                    self.arm_fault_reported = true;
-                    self.fail(now, FaultReason::Arm(f), events);
-                }
+    /// Reports an arm fault or a failed arm poll that happens while no plan runs, once.
+    pub(super) fn watch_arm(
+        &mut self,
+        now: f64,
+        polled: Result<(), ArmError>,
+        events: &mut Vec<Event>,
+    ) {
+        if self.is_busy() {
+            return;
+        }
+        let reason = match (polled, self.arm.status()) {
+            (Err(e), _) => FaultReason::ArmDriver(e),
+            (Ok(()), ArmStatus::Fault(f)) => FaultReason::Arm(f),
+            (Ok(()), _) => {
+                self.arm_fault_reported = false;
+                return;
             }
-            ArmStatus::Fault(_) => {}
-            _ => self.arm_fault_reported = false,
+        };
+        if !self.arm_fault_reported {
+            self.arm_fault_reported = true;
+            self.fail(now, reason, events);
         }
     }
 
