@@ -1,39 +1,8 @@
 //! Which names a catalogue may declare: bits, classes, actions, arguments and parameters are
 //! written in grammars, so each must be an identifier of the grammar language (DSL.md).
 
-/// The grammar language's keywords (DSL.md), which cannot name anything.
-pub const KEYWORDS: &[&str] = &[
-    "grammar",
-    "state",
-    "initial",
-    "kind",
-    "on",
-    "ignore",
-    "from",
-    "to",
-    "do",
-    "when",
-    "property",
-    "never",
-    "always",
-    "reaches",
-    "unless",
-    "holds",
-    "at",
-    "intent",
-    "grasp_lost",
-    "action_failed",
-    "entry",
-    "grip",
-    "open",
-    "closed",
-    "nothing",
-    "any",
-    "not",
-    "and",
-    "or",
-    "class",
-];
+use crate::grammar::diagnostic::did_you_mean;
+use crate::grammar::is_keyword;
 
 /// Why `name` cannot be declared, or `None` if it can.
 pub fn name_problem(name: &str) -> Option<String> {
@@ -46,10 +15,24 @@ pub fn name_problem(name: &str) -> Option<String> {
             "`{name}` is not a name: use letters, digits and `_`, starting with a letter or `_`"
         ));
     }
-    if KEYWORDS.contains(&name) {
+    if is_keyword(name) {
         return Some(format!("`{name}` is a keyword of the grammar language"));
     }
     None
+}
+
+/// `did you mean `x`?` for a declared name that `name` is probably a typo of: the same name
+/// in other letter case first, else the closest by edit similarity.
+pub fn suggest<'a>(
+    name: &str,
+    declared: impl IntoIterator<Item = &'a str> + Clone,
+) -> Option<String> {
+    declared
+        .clone()
+        .into_iter()
+        .find(|d| d.eq_ignore_ascii_case(name))
+        .map(|d| format!("did you mean `{d}`?"))
+        .or_else(|| did_you_mean(name, declared))
 }
 
 #[cfg(test)]
@@ -65,5 +48,15 @@ mod tests {
         assert!(name_problem("dining table").is_some());
         assert!(name_problem("état").is_some());
         assert!(name_problem("holds").unwrap().contains("keyword"));
+    }
+
+    #[test]
+    fn suggestions_prefer_other_letter_case() {
+        assert_eq!(suggest("p", ["G", "P"]), Some("did you mean `P`?".into()));
+        assert_eq!(
+            suggest("lables", ["labels", "bits"]),
+            Some("did you mean `labels`?".into())
+        );
+        assert_eq!(suggest("zzz", ["labels", "bits"]), None);
     }
 }

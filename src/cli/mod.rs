@@ -6,7 +6,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod check;
+mod deproject;
+mod export;
 mod fmt;
+mod graph;
+mod input;
 mod ursim;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
@@ -24,8 +28,14 @@ enum Command {
     Check(check::CheckArgs),
     /// Print the canonical form of a grammar, or check files are in it.
     Fmt(fmt::FmtArgs),
+    /// Deproject `u,v,depth` CSV rows on stdin to `x,y,z` camera-frame points on stdout.
+    Deproject(deproject::DeprojectArgs),
     /// Serve a simulated UR10 controller (RTDE, script ports, dashboard) on loopback.
     Ursim(ursim::UrsimArgs),
+    /// Print the machine as a Graphviz or Mermaid diagram.
+    Graph(graph::GraphArgs),
+    /// Print the machine as a Promela model for the SPIN model checker.
+    Export(export::ExportArgs),
 }
 
 /// Runs the parsed command.
@@ -33,6 +43,9 @@ pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(&args),
+        Command::Deproject(args) => deproject::run(args),
         Command::Ursim(args) => ursim::run(args),
+        Command::Graph(args) => graph::run(&args),
+        Command::Export(args) => export::run(&args),
     }
 }
