@@ -12,7 +12,9 @@ mod engine_world;
 use engine_world::World;
 use gazegrammar::drivers::sim::ArmCommand;
 use gazegrammar::engine::step::agrees;
-use gazegrammar::engine::{Arm, ArmFault, ArmStatus, EventKind, FaultReason, GloveFault, Input};
+use gazegrammar::engine::{
+    Arm, ArmFault, ArmStatus, EventKind, FaultReason, Glove, GloveFault, GloveStatus, Input,
+};
 use gazegrammar::machine::{TransitionId, Trigger};
 use gazegrammar::perception::frames::Point3;
 use gazegrammar::perception::grasp::GraspState;
@@ -256,15 +258,20 @@ proptest! {
                 }
             }
         }
-        // Let everything settle with the glove's true reading fed, then compare.
+        // Let everything settle with the glove's readings fed, then compare the state with
+        // what the glove reads and, unless the glove is broken (its sensors frozen), with
+        // what the simulated hand really does.
         run(&mut world, &mut checker, 40.0)?;
         prop_assert!(!world.engine.is_busy());
         prop_assert!(world.engine.arm().status() != ArmStatus::Moving);
         if !world.engine.is_halted() {
             let state = &world.engine.machine().states[world.engine.state().0];
-            let truth = world.engine.glove().truth();
             let unmatched = world.kinds().iter().any(|k| matches!(k, EventKind::Fault { reason: FaultReason::NoMatchingState(_) }));
-            prop_assert!(agrees(state, truth) || unmatched, "ends in {} with the glove {truth:?}", state.name);
+            let read = world.fed.unwrap();
+            prop_assert!(agrees(state, read) || unmatched, "ends in {} with the glove reading {read:?}", state.name);
+            let broken = matches!(world.engine.glove().status(), GloveStatus::Fault(_));
+            let truth = world.engine.glove().truth();
+            prop_assert!(agrees(state, truth) || unmatched || broken, "ends in {} with the hand {truth:?}", state.name);
         }
     }
 }
