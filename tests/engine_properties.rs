@@ -12,7 +12,9 @@ mod engine_world;
 use engine_world::World;
 use gazegrammar::drivers::sim::ArmCommand;
 use gazegrammar::engine::step::agrees;
-use gazegrammar::engine::{Arm, ArmFault, ArmStatus, EventKind, FaultReason, GloveFault, Input};
+use gazegrammar::engine::{
+    Arm, ArmFault, ArmStatus, EventKind, FaultReason, Glove, GloveFault, GloveStatus, Input,
+};
 use gazegrammar::machine::{TransitionId, Trigger};
 use gazegrammar::perception::frames::Point3;
 use gazegrammar::perception::grasp::GraspState;
@@ -202,7 +204,7 @@ fn run(world: &mut World, checker: &mut Checker, seconds: f64) -> Result<(), Tes
     let end = world.now + seconds;
     while world.now < end - 1e-9 {
         world.tick();
-        checker.last_reading = world.engine.glove().truth().into();
+        checker.last_reading = world.fed;
         checker.check(world, None)?;
     }
     Ok(())
@@ -242,7 +244,7 @@ proptest! {
                 Op::ArmFault(f) => world.arm_faults.trip(f),
                 Op::GloveFault => world.glove_faults.trip(GloveFault::Actuator),
                 Op::Reading(state) => {
-                    world.handle(Input::Grasp { time_s: world.now, state });
+                    world.feed(state);
                     checker.last_reading = Some(state);
                     checker.check(&world, None)?;
                 }
@@ -256,19 +258,20 @@ proptest! {
                 }
             }
         }
-        // Let everything settle with the glove's true reading fed, then compare.
-        let truth = world.engine.glove().truth();
-        world.handle(Input::Grasp { time_s: world.now, state: truth });
-        checker.last_reading = Some(truth);
-        checker.check(&world, None)?;
+        // Let everything settle with the glove's readings fed, then compare the state with
+        // what the glove reads and, unless the glove is broken (its sensors frozen), with
+        // what the simulated hand really does.
         run(&mut world, &mut checker, 40.0)?;
         prop_assert!(!world.engine.is_busy());
         prop_assert!(world.engine.arm().status() != ArmStatus::Moving);
         if !world.engine.is_halted() {
             let state = &world.engine.machine().states[world.engine.state().0];
-            let truth = world.engine.glove().truth();
             let unmatched = world.kinds().iter().any(|k| matches!(k, EventKind::Fault { reason: FaultReason::NoMatchingState(_) }));
-            prop_assert!(agrees(state, truth) || unmatched, "ends in {} with the glove {truth:?}", state.name);
+            let read = world.fed.unwrap();
+            prop_assert!(agrees(state, read) || unmatched, "ends in {} with the glove reading {read:?}", state.name);
+            let broken = matches!(world.engine.glove().status(), GloveStatus::Fault(_));
+            let truth = world.engine.glove().truth();
+            prop_assert!(agrees(state, truth) || unmatched || broken, "ends in {} with the hand {truth:?}", state.name);
         }
     }
 }
