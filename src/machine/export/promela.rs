@@ -101,8 +101,8 @@ pub const HEADER: &str = "\
  *   S reached from s (marker \"S reached from s\")? For the second, the run may fork once, at
  *   any moment (`start = state`), and go on from there. Which transition fires depends only
  *   on the state and the stimulus, so what is reachable from a configuration depends only
- *   on its state, and after the fork the hand is no longer tracked. The property holds when
- *   every reached state s has its marker \"S reached from s\" reached.
+ *   on its state: at the fork the hand is emptied and no longer tracked. The property
+ *   holds when every reached state s has its marker \"S reached from s\" reached.
 ";
 
 /// Exports `machine` (compiled against `catalog`) as a Promela model.
@@ -286,6 +286,14 @@ impl<'a> Model<'a> {
 
     fn process(&mut self) {
         let m = self.machine;
+        self.text
+            .push_str("/* The environment: any stimulus of the verification domain. */\n");
+        self.text.push_str("inline any_stimulus() {\n  if\n");
+        for st in self.stimuli() {
+            let code = st.code();
+            self.line(2, &code);
+        }
+        self.text.push_str("  fi\n}\n\n");
         self.text.push_str("active proctype machine() {\n");
         self.initial_held();
         let _ = writeln!(self.text, "  goto at_{};", self.state_name(m.initial));
@@ -391,24 +399,16 @@ impl<'a> Model<'a> {
         self.line(4, "if");
         self.line(
             4,
-            &format!(":: start == NONE -> start = S_{name}; goto at_{name}   /* fork */"),
+            &format!(
+                ":: start == NONE -> start = S_{name}; held = NOTHING; goto at_{name}   /* fork */"
+            ),
         );
-        let stimuli = self.stimuli();
         if entry_guards.is_empty() {
-            for st in &stimuli {
-                let code = st.code();
-                self.line(4, &code);
-            }
+            self.line(4, ":: any_stimulus()");
         } else {
             let any_entry = format!("({})", entry_guards.join(" || "));
             self.line(4, &format!(":: {any_entry} -> event = ENTRY"));
-            self.line(4, &format!(":: !{any_entry} ->"));
-            self.line(6, "if");
-            for st in &stimuli {
-                let code = st.code();
-                self.line(6, &code);
-            }
-            self.line(6, "fi");
+            self.line(4, &format!(":: !{any_entry} -> any_stimulus()"));
         }
         self.line(4, "fi;");
         self.line(
