@@ -617,3 +617,60 @@ impl StimulusCode {
         format!("{code}   /* {} */", self.comment)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model() -> Promela {
+        Promela {
+            text: String::new(),
+            markers: vec![Marker::Reached(StateId(0))],
+        }
+    }
+
+    #[test]
+    fn incomplete_or_failed_searches_decide_nothing() {
+        let file = crate::grammar::SourceFile::new("g", "");
+        let m = Machine {
+            name: "g".into(),
+            source: file,
+            bits: vec![],
+            empty_hand: crate::catalog::AffordanceSet(0),
+            states: vec![],
+            initial: StateId(0),
+            kinds: vec![],
+            classes: vec![],
+            transitions: vec![],
+            ignores: vec![],
+            properties: vec![],
+            graph: Default::default(),
+            nodes: vec![],
+        };
+        let p = model();
+        assert_eq!(p.verdicts(&m, "no summary"), Err(PanError::NoSummary));
+        assert_eq!(
+            p.verdicts(&m, "error: max search depth too small\nerrors: 0\n"),
+            Err(PanError::Incomplete("max search depth too small".into()))
+        );
+        assert_eq!(
+            p.verdicts(&m, "State-vector 28 byte, depth reached 7, errors: 2\n"),
+            Err(PanError::Errors(2))
+        );
+        assert_eq!(
+            p.verdicts(&m, "State-vector 28 byte, depth reached 7, errors: 0\n"),
+            Ok(vec![])
+        );
+    }
+
+    #[test]
+    fn patterns_and_markers_read_as_promela() {
+        assert_eq!(matches("gazed", AffordancePattern::any()), "true");
+        let gp = AffordancePattern { set: 1, clear: 2 };
+        assert_eq!(matches("held", gp), "(held & 3) == 1");
+        assert_eq!(
+            marker(7, "idle reached"),
+            "printf(\"MARK 7: idle reached\\n\")"
+        );
+    }
+}
