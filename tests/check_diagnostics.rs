@@ -291,3 +291,18 @@ fn the_catalogue_is_found_from_the_grammar_or_the_working_directory() {
         String::from_utf8_lossy(&output.stderr)
     );
 }
+
+#[test]
+fn the_readme_lists_every_code_with_its_explanation() {
+    let readme = std::fs::read_to_string(root().join("README.md")).expect("README.md");
+    for info in CODES {
+        let row = format!(
+            "| `{}` | {} | {} | {} |",
+            info.code,
+            info.severity.as_str(),
+            info.title,
+            info.explanation
+        );
+        assert!(readme.contains(&row), "README.md lacks the row {row}");
+    }
+}

@@ -202,42 +202,36 @@ impl Machine {
 
     /// Bits written as literals in `objects.yaml` order, e.g. `G !P`.
     pub fn describe_bits(&self, bits: AffordanceSet) -> String {
-        self.bits
-            .iter()
-            .enumerate()
-            .map(|(i, name)| {
-                if bits.0 & (1 << i) != 0 {
-                    name.clone()
-                } else {
-                    format!("!{name}")
-                }
-            })
-            .collect::<Vec<_>>()
-            .join(" ")
+        self.describe_pattern(AffordancePattern {
+            set: bits.0,
+            clear: !bits.0,
+        })
     }
 
     /// A pattern written as literals, e.g. `G !P`; `any` when it constrains nothing.
     pub fn describe_pattern(&self, pattern: AffordancePattern) -> String {
-        let literals: Vec<String> = self
-            .bits
-            .iter()
-            .enumerate()
-            .filter_map(|(i, name)| {
-                let bit = 1u32 << i;
-                if pattern.set & bit != 0 {
-                    Some(name.clone())
-                } else if pattern.clear & bit != 0 {
-                    Some(format!("!{name}"))
-                } else {
-                    None
-                }
-            })
-            .collect();
-        if literals.is_empty() {
-            "any".to_string()
-        } else {
-            literals.join(" ")
+        let mut text = String::new();
+        for (i, name) in self.bits.iter().enumerate() {
+            let bit = 1u32 << i;
+            let negated = if pattern.set & bit != 0 {
+                false
+            } else if pattern.clear & bit != 0 {
+                true
+            } else {
+                continue;
+            };
+            if !text.is_empty() {
+                text.push(' ');
+            }
+            if negated {
+                text.push('!');
+            }
+            text.push_str(name);
         }
+        if text.is_empty() {
+            text.push_str("any");
+        }
+        text
     }
 
     /// A transition's plan as written, e.g. `reach(gaze), grasp`; empty for none.

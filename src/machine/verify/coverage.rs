@@ -67,13 +67,11 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
                         .to_string(),
                 }
             }));
-            let patterns: Vec<String> = unhandled
-                .iter()
-                .filter_map(Stimulus::gazed)
-                .map(|bits| machine.describe_bits(bits))
-                .collect::<std::collections::BTreeSet<_>>()
-                .into_iter()
-                .collect();
+            let mut bits: Vec<_> = unhandled.iter().filter_map(Stimulus::gazed).collect();
+            bits.sort_unstable();
+            bits.dedup();
+            let patterns: Vec<String> =
+                bits.into_iter().map(|b| machine.describe_bits(b)).collect();
             diags.push(
                 Diagnostic::warning(
                     codes::UNHANDLED_INTENT,

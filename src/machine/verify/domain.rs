@@ -16,14 +16,14 @@ pub struct Domain<'m> {
     pub machine: &'m Machine,
     /// The stimuli, index = stimulus id.
     pub stimuli: Vec<Stimulus>,
-    /// The affordance values an object can have: the gazed bits of the intent stimuli.
-    pub objects: Vec<AffordanceSet>,
-    /// Firing transitions per `state * stimuli.len() + stimulus`, in declaration order.
-    firing: Vec<Vec<TransitionId>>,
-    /// Covering `ignore`s per `state * stimuli.len() + stimulus`.
-    ignored: Vec<Vec<usize>>,
-    /// Entry transitions that fire on entering each state, in declaration order.
-    entries: Vec<Vec<TransitionId>>,
+    /// Firing transitions per slot `state * stimuli.len() + stimulus`, in declaration order.
+    firing: Table<TransitionId>,
+    /// Covering `ignore`s per slot `state * stimuli.len() + stimulus`.
+    ignored: Table<usize>,
+    /// Entry transitions that fire on entering each state (slot = state), in order.
+    entries: Table<TransitionId>,
+    /// The concrete held values each state's pattern admits.
+    held: Vec<Vec<HeldValue>>,
     /// Each transition's plan, resolved against the catalogue.
     pub plans: Vec<Plan<'m>>,
 }
@@ -32,37 +32,45 @@ impl<'m> Domain<'m> {
     /// Builds the domain of `machine` (with every bit combination when `all_affordances`).
     pub fn new(machine: &'m Machine, catalog: &'m Catalog, all_affordances: bool) -> Self {
         let stimuli = machine.stimuli(all_affordances);
+        // The affordance values an object can have: the gazed bits of the intent stimuli.
         let mut objects: Vec<AffordanceSet> = stimuli.iter().filter_map(Stimulus::gazed).collect();
         objects.sort_unstable();
         objects.dedup();
-        let n = machine.states.len() * stimuli.len();
-        let mut firing = vec![Vec::new(); n];
-        let mut ignored = vec![Vec::new(); n];
-        let mut entries = vec![Vec::new(); machine.states.len()];
+        let k = stimuli.len();
+        let slots = machine.states.len() * k;
+        let mut firing = Vec::new();
+        let mut entries = Vec::new();
         for (t, transition) in machine.transitions.iter().enumerate() {
             let id = TransitionId(t);
-            let fires_on_entry = transition.fires_on_entry();
-            let fires: Vec<usize> = (0..stimuli.len())
-                .filter(|&k| transition.fires_on(&stimuli[k]))
+            let fires: Vec<usize> = (0..k)
+                .filter(|&j| transition.fires_on(&stimuli[j]))
                 .collect();
+            let on_entry = transition.fires_on_entry();
             for from in &transition.from {
-                if fires_on_entry {
-                    push_once(&mut entries[from.0], id);
-                }
-                for &k in &fires {
-                    push_once(&mut firing[from.0 * stimuli.len() + k], id);
+                firing.extend(fires.iter().map(|j| (from.0 * k + j, id)));
+                if on_entry {
+                    entries.push((from.0, id));
                 }
             }
         }
+        let mut ignored = Vec::new();
         for (i, ignore) in machine.ignores.iter().enumerate() {
-            for k in 0..stimuli.len() {
-                if ignore.covers(&stimuli[k]) {
-                    for from in &ignore.from {
-                        push_once(&mut ignored[from.0 * stimuli.len() + k], i);
-                    }
-                }
+            for j in (0..k).filter(|&j| ignore.covers(&stimuli[j])) {
+                ignored.extend(ignore.from.iter().map(|from| (from.0 * k + j, i)));
             }
         }
+        let held = machine
+            .states
+            .iter()
+            .map(|state| match state.held {
+                Held::Nothing => vec![None],
+                Held::Object(pattern) => objects
+                    .iter()
+                    .filter(|bits| pattern.matches(**bits))
+                    .map(|bits| Some(*bits))
+                    .collect(),
+            })
+            .collect();
         let plans = machine
             .transitions
             .iter()
@@ -70,18 +78,18 @@ impl<'m> Domain<'m> {
             .collect();
         Domain {
             machine,
+            firing: Table::new(slots, firing),
+            ignored: Table::new(slots, ignored),
+            entries: Table::new(machine.states.len(), entries),
+            held,
             stimuli,
-            objects,
-            firing,
-            ignored,
-            entries,
             plans,
         }
     }
 
     /// Every transition that fires in `state` on stimulus `k`, in declaration order.
     pub fn firing(&self, state: StateId, k: usize) -> &[TransitionId] {
-        &self.firing[state.0 * self.stimuli.len() + k]
+        self.firing.get(state.0 * self.stimuli.len() + k)
     }
 
     /// The transition that fires (the first), as [`Machine::fire`] chooses it.
@@ -91,35 +99,27 @@ impl<'m> Domain<'m> {
 
     /// The `ignore` declarations covering stimulus `k` in `state`.
     pub fn ignored(&self, state: StateId, k: usize) -> &[usize] {
-        &self.ignored[state.0 * self.stimuli.len() + k]
+        self.ignored.get(state.0 * self.stimuli.len() + k)
     }
 
     /// Every entry transition that fires on entering `state`, in declaration order.
     pub fn entries(&self, state: StateId) -> &[TransitionId] {
-        &self.entries[state.0]
+        self.entries.get(state.0)
     }
 
     /// The entry transition that runs on entering `state`, as [`Machine::entry`] chooses it.
     pub fn entry(&self, state: StateId) -> Option<TransitionId> {
-        self.entries[state.0].first().copied()
+        self.entries(state).first().copied()
     }
 
     /// True when `state` is left at once on entry.
     pub fn is_transient(&self, state: StateId) -> bool {
-        !self.entries[state.0].is_empty()
+        !self.entries(state).is_empty()
     }
 
     /// The concrete held values a state's pattern admits (in the domain's objects).
-    pub fn held_values(&self, state: StateId) -> Vec<HeldValue> {
-        match self.machine.states[state.0].held {
-            Held::Nothing => vec![None],
-            Held::Object(pattern) => self
-                .objects
-                .iter()
-                .filter(|bits| pattern.matches(**bits))
-                .map(|bits| Some(*bits))
-                .collect(),
-        }
+    pub fn held_values(&self, state: StateId) -> &[HeldValue] {
+        &self.held[state.0]
     }
 
     /// The user state of a concrete configuration.
@@ -143,8 +143,33 @@ impl<'m> Domain<'m> {
     }
 }
 
-fn push_once<T: PartialEq>(list: &mut Vec<T>, value: T) {
-    if list.last() != Some(&value) {
-        list.push(value);
+/// Lists per slot in one flat array (compressed rows): no allocation per slot.
+struct Table<T> {
+    /// `items[starts[slot]..starts[slot + 1]]` is the list of `slot`.
+    starts: Vec<usize>,
+    items: Vec<T>,
+}
+
+impl<T: Copy + PartialEq> Table<T> {
+    /// Groups `(slot, item)` pairs by slot, keeping their order within a slot and dropping
+    /// repeats (a state listed twice in one `from`).
+    fn new(slots: usize, mut pairs: Vec<(usize, T)>) -> Self {
+        pairs.sort_by_key(|&(slot, _)| slot);
+        pairs.dedup();
+        let mut starts = vec![0usize; slots + 1];
+        for &(slot, _) in &pairs {
+            starts[slot + 1] += 1;
+        }
+        for i in 0..slots {
+            starts[i + 1] += starts[i];
+        }
+        Table {
+            starts,
+            items: pairs.into_iter().map(|(_, item)| item).collect(),
+        }
+    }
+
+    fn get(&self, slot: usize) -> &[T] {
+        &self.items[self.starts[slot]..self.starts[slot + 1]]
     }
 }

@@ -6,8 +6,9 @@
 //! takes its entry transition and nothing else. The held bits after a step are what the
 //! plan leaves in the hand ([`super::plan::Plan::apply`]).
 
-use std::collections::HashMap;
-use std::collections::VecDeque;
+use std::collections::{HashMap, VecDeque};
+
+use foldhash::fast::FixedState;
 
 use crate::grammar::TraceStep;
 use crate::machine::model::{StateId, TransitionId};
@@ -65,9 +66,9 @@ impl Space {
             edges: Vec::new(),
             parent: Vec::new(),
         };
-        let mut index: HashMap<Config, usize> = HashMap::new();
+        let mut index: HashMap<Config, usize, FixedState> = HashMap::default();
         let mut queue = VecDeque::new();
-        for held in domain.held_values(machine.initial) {
+        for &held in domain.held_values(machine.initial) {
             let config = Config {
                 state: machine.initial,
                 held,
@@ -115,7 +116,7 @@ impl Space {
         &mut self,
         config: Config,
         parent: Option<usize>,
-        index: &mut HashMap<Config, usize>,
+        index: &mut HashMap<Config, usize, FixedState>,
         queue: &mut VecDeque<usize>,
     ) -> usize {
         *index.entry(config).or_insert_with(|| {

@@ -33,7 +33,7 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
     for s in 0..machine.states.len() {
         let state = StateId(s);
         let mut overlap = None;
-        for held in domain.held_values(state) {
+        for &held in domain.held_values(state) {
             let user = domain.user_state(state, held);
             let first = *buckets.entry(user).or_insert(state);
             if first != state && overlap.is_none() {

@@ -27,7 +27,7 @@ fn consistency(domain: &Domain, id: TransitionId, diags: &mut Vec<Diagnostic>) {
     let mut target_reported = false;
     for &from in &transition.from {
         let stimuli = firing_stimuli(domain, from, id);
-        for held in domain.held_values(from) {
+        for &held in domain.held_values(from) {
             let start = domain.user_state(from, held);
             for &k in &stimuli {
                 if unmet_reported && target_reported {
