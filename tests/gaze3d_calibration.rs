@@ -6,6 +6,7 @@ use gazegrammar::perception::calibration::{
 use gazegrammar::perception::camera::{CameraModel, Distortion, Intrinsics, Pixel};
 use gazegrammar::perception::frames::{Base, Camera, Isometry, Point3, Scene, World};
 use gazegrammar::perception::mapping::{ImageMap, MappingError, RigMapping};
+use gazegrammar::perception::yaml::YamlError;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
@@ -253,7 +254,7 @@ fn tcp_offset_averages_and_rejects_outliers_and_round_trips_a_profile() {
     let bad =
         "user: bob\ntcp_offset_m: [0.1, 0.2]\nsamples_used: 1\nsamples_rejected: 0\nspread_m: 0\n";
     match UserProfile::parse(bad, "bob.yaml") {
-        Err(ProfileError::Yaml { line: 2, .. }) => {}
+        Err(ProfileError::Yaml(YamlError { line: 2, .. })) => {}
         other => panic!("{other:?}"),
     }
     let empty = "user: ''\ntcp_offset_m: [0.1, 0.2, 0.3]\nsamples_used: 1\nsamples_rejected: 0\nspread_m: 0\n";

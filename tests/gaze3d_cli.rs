@@ -4,6 +4,7 @@ use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
 use gazegrammar::perception::camera::{CameraFileError, Distortion, load_camera, parse_camera};
+use gazegrammar::perception::yaml::YamlError;
 
 const DEPTH: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -108,12 +109,12 @@ fn unknown_method_and_missing_file_fail_clearly() {
 fn camera_file_errors_name_line_and_column() {
     let text = "width: 640\nheight: 480\nfx: 500\nfy: 500\nppx: 320\nppy: 240\nmodel: fisheye\n";
     match parse_camera(text, "cam.yaml") {
-        Err(CameraFileError::Yaml {
+        Err(CameraFileError::Yaml(YamlError {
             line: 7,
             column,
             message,
             ..
-        }) => {
+        })) => {
             assert!(message.contains("unknown variant `fisheye`"), "{message}");
             assert!(column >= 1);
         }

@@ -5,6 +5,7 @@ use gazegrammar::perception::grasp::{GloveReading, GraspState};
 use gazegrammar::perception::grasp_classifier::{
     CalibrationError, GraspCalibration, GraspClassifier,
 };
+use gazegrammar::perception::yaml::YamlError;
 
 fn calibration() -> GraspCalibration {
     let text = include_str!("glove_data/grasp-calibration.yaml");
@@ -99,8 +100,8 @@ fn calibration_errors_name_file_line_and_column() {
         GraspCalibration::from_yaml("g.yaml", "closed_tension_n: 2.0\nclosed_voltage_v: [1]\n")
             .unwrap_err();
     match err {
-        CalibrationError::Yaml { file, line, .. } => {
-            assert_eq!((file.as_str(), line), ("g.yaml", 2))
+        CalibrationError::Yaml(YamlError { path, line, .. }) => {
+            assert_eq!((path.as_str(), line), ("g.yaml", 2))
         }
         other => panic!("{other}"),
     }

@@ -6,6 +6,7 @@ use serde::Deserialize;
 use thiserror::Error;
 
 use super::grasp::{GloveReading, GraspState};
+use super::yaml::{YamlError, from_yaml};
 
 /// Thresholds, in the calibration file's YAML form (SI units).
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
@@ -25,17 +26,8 @@ pub struct GraspCalibration {
 #[derive(Debug, Error)]
 pub enum CalibrationError {
     /// YAML syntax or schema error, with its position.
-    #[error("{file}:{line}:{column}: {message}")]
-    Yaml {
-        /// The file name.
-        file: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// What is wrong.
-        message: String,
-    },
+    #[error(transparent)]
+    Yaml(#[from] YamlError),
     /// A threshold that is not positive and finite, or a hysteresis outside `0..0.5`.
     #[error("{file}: {field} = {value} is out of range")]
     Range {
@@ -51,15 +43,7 @@ pub enum CalibrationError {
 impl GraspCalibration {
     /// Reads a calibration from YAML text; `file` names it in errors.
     pub fn from_yaml(file: &str, text: &str) -> Result<Self, CalibrationError> {
-        let c: GraspCalibration = serde_yaml::from_str(text).map_err(|e| {
-            let (line, column) = e.location().map_or((1, 1), |l| (l.line(), l.column()));
-            CalibrationError::Yaml {
-                file: file.to_string(),
-                line,
-                column,
-                message: e.to_string(),
-            }
-        })?;
+        let c: GraspCalibration = from_yaml(text, file)?;
         for (field, value) in [
             ("closed_tension_n", c.closed_tension_n),
             ("closed_voltage_v", c.closed_voltage_v),

@@ -25,5 +25,6 @@ pub mod regions;
 pub mod scene;
 pub mod stats;
 pub mod tracking;
+pub mod yaml;
 
 pub use observation::{GazedObject, Observation, Region};

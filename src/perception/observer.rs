@@ -17,6 +17,7 @@ use super::frames::{Base, Point3};
 use super::intent::{IntentConfig, IntentConfigError, IntentDetector, Look};
 use super::observation::{GazedObject, Observation};
 use super::tracking::{Track, TrackingError};
+use super::yaml::{YamlError, from_yaml};
 
 /// The whole configuration of context and intent (the `gaze` section of a session file).
 #[derive(Clone, Copy, Debug, PartialEq, Default, Deserialize)]
@@ -32,17 +33,8 @@ pub struct ObserverConfig {
 #[derive(Debug, Error)]
 pub enum ConfigError {
     /// The YAML does not parse or does not fit the schema.
-    #[error("{path}:{line}:{column}: {message}")]
-    Yaml {
-        /// The file.
-        path: String,
-        /// 1-based line (0 when unknown).
-        line: usize,
-        /// 1-based column (0 when unknown).
-        column: usize,
-        /// What is wrong.
-        message: String,
-    },
+    #[error(transparent)]
+    Yaml(#[from] YamlError),
     /// A context number is out of range.
     #[error(transparent)]
     Context(#[from] ContextConfigError),
@@ -54,15 +46,7 @@ pub enum ConfigError {
 impl ObserverConfig {
     /// Parses and checks a configuration; `path` is only used in messages.
     pub fn from_yaml(text: &str, path: &Path) -> Result<Self, ConfigError> {
-        let config: ObserverConfig = serde_yaml::from_str(text).map_err(|e| {
-            let (line, column) = e.location().map_or((0, 0), |l| (l.line(), l.column()));
-            ConfigError::Yaml {
-                path: path.display().to_string(),
-                line,
-                column,
-                message: e.to_string(),
-            }
-        })?;
+        let config: ObserverConfig = from_yaml(text, &path.display().to_string())?;
         config.validate()?;
         Ok(config)
     }

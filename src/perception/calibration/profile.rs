@@ -16,6 +16,7 @@ use thiserror::Error;
 
 use super::TcpOffset;
 use crate::perception::frames::Vector3;
+use crate::perception::yaml::{YamlError, from_yaml};
 
 /// A user's calibration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -45,17 +46,8 @@ pub enum ProfileError {
         source: std::io::Error,
     },
     /// Malformed YAML or a wrong field.
-    #[error("{path}:{line}:{column}: {message}")]
-    Yaml {
-        /// The file.
-        path: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// What is wrong.
-        message: String,
-    },
+    #[error(transparent)]
+    Yaml(#[from] YamlError),
     /// Well-formed but unusable values.
     #[error("{path}: {message}")]
     Invalid {
@@ -92,15 +84,7 @@ impl UserProfile {
 
     /// Parses and checks profile YAML; `name` labels errors.
     pub fn parse(text: &str, name: &str) -> Result<Self, ProfileError> {
-        let profile: UserProfile = serde_yaml::from_str(text).map_err(|e| {
-            let (line, column) = e.location().map_or((1, 1), |l| (l.line(), l.column()));
-            ProfileError::Yaml {
-                path: name.to_string(),
-                line,
-                column,
-                message: e.to_string(),
-            }
-        })?;
+        let profile: UserProfile = from_yaml(text, name)?;
         let invalid = |message: &str| ProfileError::Invalid {
             path: name.to_string(),
             message: message.to_string(),

@@ -13,6 +13,7 @@ use serde::Deserialize;
 use thiserror::Error;
 
 use super::{CameraModel, CameraModelError, Distortion, FieldOfView, Intrinsics};
+use crate::perception::yaml::{YamlError, from_yaml};
 
 /// Why a camera file cannot be used.
 #[derive(Debug, Error)]
@@ -26,17 +27,8 @@ pub enum CameraFileError {
         source: std::io::Error,
     },
     /// The YAML is malformed or has a field of the wrong type or name.
-    #[error("{path}:{line}:{column}: {message}")]
-    Yaml {
-        /// The file.
-        path: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// What is wrong.
-        message: String,
-    },
+    #[error(transparent)]
+    Yaml(#[from] YamlError),
     /// The fields are well-formed but do not describe a camera.
     #[error("{path}: {message}")]
     Invalid {
@@ -137,15 +129,7 @@ pub fn load_camera(path: &Path) -> Result<CameraModel, CameraFileError> {
 
 /// Parses and checks camera YAML; `name` labels errors.
 pub fn parse_camera(text: &str, name: &str) -> Result<CameraModel, CameraFileError> {
-    let file: CameraFile = serde_yaml::from_str(text).map_err(|e| {
-        let (line, column) = e.location().map_or((1, 1), |l| (l.line(), l.column()));
-        CameraFileError::Yaml {
-            path: name.to_string(),
-            line,
-            column,
-            message: e.to_string(),
-        }
-    })?;
+    let file: CameraFile = from_yaml(text, name)?;
     let invalid = |message: String| CameraFileError::Invalid {
         path: name.to_string(),
         message,
