@@ -20,6 +20,8 @@ pub mod eval;
 pub mod grammar;
 pub mod machine;
 pub mod perception;
+#[cfg(feature = "mcap")]
+pub mod record;
 #[cfg(feature = "ros2msg")]
 pub mod ros2msg;
 pub mod session;

@@ -1,5 +1,7 @@
 # The glove's sensors.
 std_msgs/Header header
+# The session clock's exact seconds (the header's stamp is this to the nanosecond).
+float64 time_s
 # Tendon tension, newtons.
 float64 tendon_tension_n
 # Motor voltage, volts.

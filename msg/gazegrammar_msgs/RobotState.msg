@@ -7,6 +7,8 @@ uint8 GLOVE_MOVING=1
 uint8 GLOVE_FAULT=2
 
 std_msgs/Header header
+# The session clock's exact seconds (the header's stamp is this to the nanosecond).
+float64 time_s
 # The tool centre point, robot base frame.
 geometry_msgs/Pose tool
 uint8 arm_status

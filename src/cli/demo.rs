@@ -40,6 +40,9 @@ pub struct DemoArgs {
     /// Ideal devices and a perfect hand.
     #[arg(long)]
     no_noise: bool,
+    /// Where to record the session (MCAP; `gazegrammar replay` and Foxglove read it).
+    #[arg(long, default_value = "target/demo.mcap")]
+    record: PathBuf,
 }
 
 /// The tasks to run.
@@ -72,7 +75,24 @@ pub fn run(args: &DemoArgs) -> ExitCode {
         subject: 0,
         noise,
     };
-    let mut world = match World::new(machine, catalog, &["cup", "bowl"], &config) {
+    let recorder = match super::record::create(
+        &args.record,
+        [&args.grammar, &args.objects, &args.actions],
+        &[
+            ("seed", args.seed.to_string()),
+            ("noise", (!args.no_noise).to_string()),
+        ],
+        &machine,
+        &catalog,
+    ) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let boxed = Box::new(recorder.clone());
+    let mut world = match World::with_recorder(machine, catalog, &["cup", "bowl"], &config, boxed) {
         Ok(w) => w,
         Err(e) => {
             eprintln!("error: {e}");
@@ -120,6 +140,11 @@ pub fn run(args: &DemoArgs) -> ExitCode {
     });
     // On stderr, so the narration stays the same run to run.
     eprintln!("{simulated:.1} s simulated in {wall:.2} s");
+    if let Err(e) = recorder.borrow_mut().finish() {
+        eprintln!("error: recording {}: {e}", args.record.display());
+        return ExitCode::from(2);
+    }
+    eprintln!("recorded to {}", args.record.display());
     if all_ok && world.engine().state() == world.machine().initial {
         ExitCode::SUCCESS
     } else {

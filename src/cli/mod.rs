@@ -12,7 +12,10 @@ mod eval;
 mod export;
 mod fmt;
 mod graph;
+mod info;
 mod input;
+mod record;
+mod replay;
 mod ursim;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
@@ -42,6 +45,10 @@ enum Command {
     Graph(graph::GraphArgs),
     /// Print the machine as a Promela model for the SPIN model checker.
     Export(export::ExportArgs),
+    /// Replay a recorded session through perception and the engine; compare its decisions.
+    Replay(replay::ReplayArgs),
+    /// A recording's channels, message counts, duration and grammar.
+    Info(info::InfoArgs),
 }
 
 /// Runs the parsed command.
@@ -55,5 +62,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Ursim(args) => ursim::run(args),
         Command::Graph(args) => graph::run(&args),
         Command::Export(args) => export::run(&args),
+        Command::Replay(args) => replay::run(&args),
+        Command::Info(args) => info::run(&args),
     }
 }

@@ -12,6 +12,8 @@ use super::std_msgs::Header;
 pub struct GazeSample {
     /// Sample time and the scene camera's frame.
     pub header: Header,
+    /// The session clock's exact seconds (the stamp is this to the nanosecond).
+    pub time_s: f64,
     /// Column, pixels from the left edge.
     pub x_px: f64,
     /// Row, pixels from the top edge.
@@ -219,6 +221,8 @@ message!(
 pub struct GloveReading {
     /// When.
     pub header: Header,
+    /// The session clock's exact seconds (the stamp is this to the nanosecond).
+    pub time_s: f64,
     /// Tendon tension, N.
     pub tendon_tension_n: f64,
     /// Motor voltage, V.
@@ -262,6 +266,8 @@ impl GraspState {
 pub struct RobotState {
     /// When; frame `base`.
     pub header: Header,
+    /// The session clock's exact seconds (the stamp is this to the nanosecond).
+    pub time_s: f64,
     /// The TCP pose.
     pub tool: Pose,
     /// [`RobotState::ARM_STEADY`], ...
@@ -304,3 +310,61 @@ impl RobotState {
     /// Faulted.
     pub const GLOVE_FAULT: u8 = 2;
 }
+
+/// One detector box, exact corners.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Detection {
+    /// The detector's label.
+    pub label: String,
+    /// Confidence, 0..=1.
+    pub confidence: f64,
+    /// Left, pixels.
+    pub x_min_px: f64,
+    /// Top, pixels.
+    pub y_min_px: f64,
+    /// Right, pixels.
+    pub x_max_px: f64,
+    /// Bottom, pixels.
+    pub y_max_px: f64,
+}
+message!(Detection, "gazegrammar_msgs" / "Detection");
+
+/// A detector frame, exact.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Detections {
+    /// Capture time and the scene camera's frame.
+    pub header: Header,
+    /// The session clock's exact seconds (the stamp is this to the nanosecond).
+    pub time_s: f64,
+    /// The boxes.
+    pub detections: Vec<Detection>,
+}
+message!(
+    Detections,
+    "gazegrammar_msgs" / "Detections",
+    "std_msgs" / "Header",
+    "builtin_interfaces" / "Time",
+    "gazegrammar_msgs" / "Detection"
+);
+
+/// A head pose, exact.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct HeadPose {
+    /// Capture time; frame `world`.
+    pub header: Header,
+    /// The session clock's exact seconds (the stamp is this to the nanosecond).
+    pub time_s: f64,
+    /// The pose in the world.
+    pub pose: Pose,
+    /// Whether the tracker saw the body.
+    pub tracked: bool,
+}
+message!(
+    HeadPose,
+    "gazegrammar_msgs" / "HeadPose",
+    "std_msgs" / "Header",
+    "builtin_interfaces" / "Time",
+    "geometry_msgs" / "Pose",
+    "geometry_msgs" / "Point",
+    "geometry_msgs" / "Quaternion"
+);

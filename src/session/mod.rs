@@ -7,7 +7,7 @@ mod depth_roi;
 mod recorder;
 
 pub use depth_roi::DepthRoi;
-pub use recorder::{NoRecorder, Record, Recorder};
+pub use recorder::{Devices, NoRecorder, Record, Recorder};
 
 use crate::engine::{Arm, Engine, Event, Glove, Input, InputError};
 use crate::perception::Observation;
@@ -121,8 +121,16 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
         events: &mut Vec<Event>,
     ) -> Result<Observation, InputError> {
         self.recorder.record(Record::Gaze(sample));
+        self.recorder.record(Record::Depth {
+            time_s: sample.time_s,
+            roi: depth,
+        });
         let point = match self.gaze_point(sample, depth) {
             Ok(p) => {
+                self.recorder.record(Record::GazePoint {
+                    time_s: sample.time_s,
+                    point: &p,
+                });
                 self.last_gaze_error = None;
                 Some(p)
             }
@@ -140,9 +148,25 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
     /// A control-loop tick: the glove's grasp state is read and classified, then the engine
     /// polls the devices and advances its plan.
     pub fn tick(&mut self, time_s: f64, events: &mut Vec<Event>) -> Result<(), InputError> {
-        let state = self.classifier.update(&self.engine.glove().reading());
+        let reading = self.engine.glove().reading();
+        let state = self.classifier.update(&reading);
+        self.recorder.record(Record::Glove {
+            time_s,
+            reading: &reading,
+            state,
+        });
         self.handle(&Input::Grasp { time_s, state }, events)?;
-        self.handle(&Input::Tick { time_s }, events)
+        self.handle(&Input::Tick { time_s }, events)?;
+        let engine = &self.engine;
+        self.recorder.record(Record::Devices(&Devices {
+            time_s,
+            tool: engine.arm().pose(),
+            arm: engine.arm().status(),
+            glove: engine.glove().status(),
+            reading: engine.glove().reading(),
+            state: engine.state(),
+        }));
+        Ok(())
     }
 
     /// Any other input (faults, emergency stop, reset).

@@ -1,9 +1,16 @@
 //! The seam for recording a session: every input and every output goes past a [`Recorder`].
 
-use crate::engine::Event;
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use super::DepthRoi;
+use crate::engine::{ArmStatus, Event, GloveStatus, Pose};
+use crate::machine::StateId;
 use crate::perception::Observation;
 use crate::perception::detections::DetectionFrame;
 use crate::perception::eyetracker::GazeSample;
+use crate::perception::frames::{Base, Point3};
+use crate::perception::grasp::{GloveReading, GraspState};
 use crate::perception::head_pose::PoseSample;
 
 /// One item passing through a session, in the order it happened.
@@ -19,12 +26,68 @@ pub enum Record<'a> {
     Observation(&'a Observation),
     /// An engine event out.
     Event(&'a crate::engine::Event),
+    /// The depth that came with the gaze sample at `time_s`.
+    Depth {
+        /// The gaze sample's time, seconds.
+        time_s: f64,
+        /// The depth around its pixel.
+        roi: &'a DepthRoi,
+    },
+    /// The 3D gaze point of the sample at `time_s`, when it has one.
+    GazePoint {
+        /// The gaze sample's time, seconds.
+        time_s: f64,
+        /// The point, base frame.
+        point: &'a Point3<Base>,
+    },
+    /// At a tick: the glove reading the classifier read, and its verdict.
+    Glove {
+        /// The tick's time, seconds.
+        time_s: f64,
+        /// The reading.
+        reading: &'a GloveReading,
+        /// The classified grasp.
+        state: GraspState,
+    },
+    /// After a tick: the devices and the machine's state.
+    Devices(&'a Devices),
+}
+
+/// The devices after a control-loop tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Devices {
+    /// The tick's time, seconds.
+    pub time_s: f64,
+    /// The tool pose, base frame.
+    pub tool: Pose,
+    /// The arm's status.
+    pub arm: ArmStatus,
+    /// The glove's status.
+    pub glove: GloveStatus,
+    /// The glove's reading at the tick's poll.
+    pub reading: GloveReading,
+    /// The machine's state.
+    pub state: StateId,
 }
 
 /// Takes every item of a session (an MCAP writer, a test's log).
 pub trait Recorder {
     /// One item.
     fn record(&mut self, item: Record<'_>);
+}
+
+/// A boxed recorder (a session whose recorder is chosen at run time).
+impl Recorder for Box<dyn Recorder> {
+    fn record(&mut self, item: Record<'_>) {
+        (**self).record(item);
+    }
+}
+
+/// A shared recorder (kept by the caller to finish it after the session).
+impl<R: Recorder> Recorder for Rc<RefCell<R>> {
+    fn record(&mut self, item: Record<'_>) {
+        self.borrow_mut().record(item);
+    }
 }
 
 /// Records nothing.

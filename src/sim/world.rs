@@ -19,7 +19,7 @@ use crate::drivers::sim::{
     ArmCommand, GloveCommand, HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig,
 };
 use crate::engine::{
-    Aabb, Arm, Engine, EngineConfig, EngineError, Event, EventKind, KeepOut, SafetyLimits,
+    Aabb, Arm, Engine, EngineConfig, EngineError, Event, EventKind, Glove, KeepOut, SafetyLimits,
 };
 use crate::machine::Machine;
 use crate::perception::camera::Method;
@@ -30,7 +30,7 @@ use crate::perception::gaze3d::GazeRig;
 use crate::perception::grasp_classifier::{GraspCalibration, GraspClassifier};
 use crate::perception::head_pose::{HeadTrack, PoseLimits};
 use crate::perception::observer::{Observer, ObserverConfig};
-use crate::session::{NoRecorder, Session};
+use crate::session::{NoRecorder, Recorder, Session};
 
 /// The simulation's time step: one gaze sample, seconds.
 pub const STEP_S: f64 = 1.0 / eye::RATE_HZ;
@@ -104,7 +104,7 @@ pub struct HandLog {
 /// The simulated world.
 pub struct World {
     /// The real session on simulated devices.
-    pub session: Session<SimArm, SimGlove, NoRecorder>,
+    pub session: Session<SimArm, SimGlove, Box<dyn Recorder>>,
     /// The table and the objects.
     pub scene: Scene,
     /// The catalogue.
@@ -151,10 +151,20 @@ impl World {
         classes: &[&str],
         config: &SimConfig,
     ) -> Result<Self, WorldError> {
+        World::with_recorder(machine, catalog, classes, config, Box::new(NoRecorder))
+    }
+
+    /// [`World::new`] whose session records to `recorder`.
+    pub fn with_recorder(
+        machine: Machine,
+        catalog: Catalog,
+        classes: &[&str],
+        config: &SimConfig,
+        recorder: Box<dyn Recorder>,
+    ) -> Result<Self, WorldError> {
         let mut layout = stream(config.seed, config.subject, 1);
         let (scene, _) = Scene::random(&catalog, classes, &mut layout)?;
         let camera = rig::camera();
-        let arm = SimArm::new(SimArmConfig::default());
         let glove = SimGlove::new(SimGloveConfig {
             seed: config.seed,
             noise: if config.noise == Noise::off() {
@@ -165,30 +175,7 @@ impl World {
             ..SimGloveConfig::default()
         });
         let hand = glove.contents();
-        let engine = Engine::new(machine, catalog.clone(), engine_config(), arm, glove)
-            .map_err(WorldError::Engine)?;
-        let labels = LabelMap::from_objects(&catalog.objects)
-            .map_err(|e| WorldError::Config(format!("{e:?}")))?;
-        let observer = Observer::new(&ObserverConfig::default(), labels)
-            .map_err(|e| WorldError::Config(e.to_string()))?;
-        let rig = GazeRig {
-            camera,
-            method: Method::Pinhole,
-            camera_to_head: rig::camera_to_head(),
-            world_to_base: rig::base_to_world().inverse(),
-        };
-        let window =
-            DepthWindow::new(5, 0.1, 5.0).map_err(|e| WorldError::Config(e.to_string()))?;
-        let classifier = GraspClassifier::new(grasp_calibration());
-        let session = Session::new(
-            observer,
-            rig,
-            HeadTrack::new(PoseLimits::default()),
-            window,
-            classifier,
-            engine,
-            NoRecorder,
-        );
+        let session = session(machine, &catalog, glove, recorder)?;
         let noise = config.noise;
         let mut head_rng = stream(config.seed, config.subject, 2);
         Ok(World {
@@ -465,6 +452,45 @@ impl World {
         events
             .iter()
             .any(|e| matches!(e.kind, EventKind::TransitionChosen { .. }))
+    }
+}
+
+/// The session of the simulated set-up (the simulated UR10, the rig, the observer and the
+/// classifier of [`World`]) on a glove and a recorder; a replay builds the same one.
+pub fn session<G: Glove, R: Recorder>(
+    machine: Machine,
+    catalog: &Catalog,
+    glove: G,
+    recorder: R,
+) -> Result<Session<SimArm, G, R>, WorldError> {
+    let arm = SimArm::new(SimArmConfig::default());
+    let engine = Engine::new(machine, catalog.clone(), engine_config(), arm, glove)
+        .map_err(WorldError::Engine)?;
+    let labels = LabelMap::from_objects(&catalog.objects)
+        .map_err(|e| WorldError::Config(format!("{e:?}")))?;
+    let observer = Observer::new(&ObserverConfig::default(), labels)
+        .map_err(|e| WorldError::Config(e.to_string()))?;
+    let rig = gaze_rig();
+    let window = DepthWindow::new(5, 0.1, 5.0).map_err(|e| WorldError::Config(e.to_string()))?;
+    let classifier = GraspClassifier::new(grasp_calibration());
+    Ok(Session::new(
+        observer,
+        rig,
+        HeadTrack::new(PoseLimits::default()),
+        window,
+        classifier,
+        engine,
+        recorder,
+    ))
+}
+
+/// The simulated rig: the scene camera on the head, the world and the robot base.
+pub fn gaze_rig() -> GazeRig {
+    GazeRig {
+        camera: rig::camera(),
+        method: Method::Pinhole,
+        camera_to_head: rig::camera_to_head(),
+        world_to_base: rig::base_to_world().inverse(),
     }
 }
 

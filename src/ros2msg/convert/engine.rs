@@ -63,8 +63,27 @@ pub fn describe(kind: &EventKind, machine: &Machine) -> String {
         EventKind::Dwell {
             track_id, progress, ..
         } => format!("dwell on #{track_id}: {:.0}%", progress * 100.0),
-        EventKind::TransitionChosen { from, to, .. } => {
-            format!("transition {} -> {}", name(*from), name(*to))
+        EventKind::TransitionChosen {
+            transition,
+            from,
+            to,
+            ..
+        } => {
+            let actions: Vec<&str> = machine
+                .transitions
+                .get(transition.0)
+                .map(|t| t.actions.iter().map(|a| a.name.as_str()).collect())
+                .unwrap_or_default();
+            if actions.is_empty() {
+                format!("transition {} -> {}", name(*from), name(*to))
+            } else {
+                format!(
+                    "transition {} -> {} do {}",
+                    name(*from),
+                    name(*to),
+                    actions.join(", ")
+                )
+            }
         }
         EventKind::PlanStarted { steps, .. } => format!("plan of {steps} steps"),
         EventKind::StepStarted { index, action, .. } => format!("step {index} ({action})"),
@@ -210,6 +229,7 @@ pub fn robot_state(
     };
     gg::RobotState {
         header: Header::at(time_s, frames::BASE),
+        time_s,
         tool: pose(&devices.tool),
         arm_status,
         arm_fault,

@@ -47,6 +47,7 @@ impl From<&GazeSample> for gg::GazeSample {
     fn from(s: &GazeSample) -> Self {
         gg::GazeSample {
             header: Header::at(s.time_s, frames::SCENE_CAMERA),
+            time_s: s.time_s,
             x_px: s.pixel.x_px,
             y_px: s.pixel.y_px,
             confidence: s.confidence,
@@ -57,7 +58,7 @@ impl From<&GazeSample> for gg::GazeSample {
 impl From<&gg::GazeSample> for GazeSample {
     fn from(m: &gg::GazeSample) -> Self {
         GazeSample {
-            time_s: m.header.stamp.seconds(),
+            time_s: m.time_s,
             pixel: ScenePixel::new(m.x_px, m.y_px),
             confidence: m.confidence,
         }
@@ -275,6 +276,7 @@ impl From<&GloveReading> for gg::GloveReading {
     fn from(r: &GloveReading) -> Self {
         gg::GloveReading {
             header: Header::at(r.time_s, frames::TOOL),
+            time_s: r.time_s,
             tendon_tension_n: r.tendon_tension,
             motor_voltage_v: r.motor_voltage,
             fingertip_force_n: r.fingertip_force,
@@ -285,7 +287,7 @@ impl From<&GloveReading> for gg::GloveReading {
 impl From<&gg::GloveReading> for GloveReading {
     fn from(m: &gg::GloveReading) -> Self {
         GloveReading {
-            time_s: m.header.stamp.seconds(),
+            time_s: m.time_s,
             tendon_tension: m.tendon_tension_n,
             motor_voltage: m.motor_voltage_v,
             fingertip_force: m.fingertip_force_n,
@@ -316,6 +318,79 @@ impl TryFrom<&gg::GraspState> for GraspState {
                 field: "GraspState.state",
                 value,
             }),
+        }
+    }
+}
+
+impl From<&DetectionFrame> for gg::Detections {
+    fn from(f: &DetectionFrame) -> Self {
+        gg::Detections {
+            header: Header::at(f.time_s, frames::SCENE_CAMERA),
+            time_s: f.time_s,
+            detections: f
+                .detections
+                .iter()
+                .map(|d| gg::Detection {
+                    label: d.label.clone(),
+                    confidence: d.confidence,
+                    x_min_px: d.bbox.x_min(),
+                    y_min_px: d.bbox.y_min(),
+                    x_max_px: d.bbox.x_max(),
+                    y_max_px: d.bbox.y_max(),
+                })
+                .collect(),
+        }
+    }
+}
+
+impl TryFrom<&gg::Detections> for DetectionFrame {
+    type Error = ConvertError;
+    fn try_from(m: &gg::Detections) -> Result<Self, ConvertError> {
+        let detections =
+            m.detections
+                .iter()
+                .enumerate()
+                .map(|(index, d)| {
+                    let bbox = PixelBox::new(d.x_min_px, d.y_min_px, d.x_max_px, d.y_max_px)
+                        .map_err(|e| ConvertError::BadBox {
+                            index,
+                            reason: e.to_string(),
+                        })?;
+                    Ok(Detection {
+                        bbox,
+                        label: d.label.clone(),
+                        confidence: d.confidence,
+                    })
+                })
+                .collect::<Result<_, _>>()?;
+        Ok(DetectionFrame {
+            time_s: m.time_s,
+            detections,
+        })
+    }
+}
+
+impl From<&PoseSample> for gg::HeadPose {
+    fn from(s: &PoseSample) -> Self {
+        let stamped = PoseStamped::from(s);
+        gg::HeadPose {
+            header: Header::at(s.time_s, frames::WORLD),
+            time_s: s.time_s,
+            pose: stamped.pose,
+            tracked: s.tracked,
+        }
+    }
+}
+
+impl From<&gg::HeadPose> for PoseSample {
+    fn from(m: &gg::HeadPose) -> Self {
+        let p = m.pose.position;
+        let q = m.pose.orientation;
+        PoseSample {
+            time_s: m.time_s,
+            position_m: NVector3::new(p.x, p.y, p.z),
+            orientation: NQuaternion::new(q.w, q.x, q.y, q.z),
+            tracked: m.tracked,
         }
     }
 }

@@ -1,0 +1,72 @@
+//! `gazegrammar info`: what a recording holds.
+
+use std::fs::File;
+use std::io::BufReader;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+
+use gazegrammar::record::info::info;
+
+/// Arguments of `gazegrammar info`.
+#[derive(Args, Debug)]
+#[command(after_help = "Example:\n  gazegrammar info target/demo.mcap\n\n\
+    Exit status: 0 read to its end, 2 unreadable or damaged (what came before is shown).")]
+pub struct InfoArgs {
+    /// The recording (MCAP).
+    file: PathBuf,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs the command.
+pub fn run(args: &InfoArgs) -> ExitCode {
+    let file = match File::open(&args.file) {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: {}: {e}", args.file.display());
+            return ExitCode::from(2);
+        }
+    };
+    let info = info(BufReader::new(file));
+    if args.json {
+        match serde_json::to_string_pretty(&info) {
+            Ok(text) => println!("{text}"),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    } else {
+        println!("file:       {}", args.file.display());
+        println!(
+            "grammar:    {} ({})",
+            info.metadata.get("grammar").map_or("?", String::as_str),
+            info.grammar.as_deref().unwrap_or("no grammar attachment")
+        );
+        println!("messages:   {}", info.messages);
+        println!(
+            "duration:   {:.3} s ({:.3} .. {:.3})",
+            info.duration_s(),
+            info.start_s,
+            info.end_s
+        );
+        for (k, v) in &info.metadata {
+            println!("metadata:   {k} = {v}");
+        }
+        for (name, size) in &info.attachments {
+            println!("attachment: {name} ({size} bytes)");
+        }
+        println!("channels:");
+        for (topic, c) in &info.channels {
+            println!("  {topic:<20} {:>8}  {}", c.messages, c.schema);
+        }
+    }
+    if let Some(damage) = &info.damage {
+        eprintln!("error: {}: damaged: {damage}", args.file.display());
+        return ExitCode::from(2);
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,123 @@
+//! `gazegrammar replay`: a recording through perception and the engine again.
+
+use std::fs::File;
+use std::io::BufReader;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, ValueEnum};
+
+use gazegrammar::grammar::SourceFile;
+use gazegrammar::record::replay::{Difference, ReplayReport, replay};
+
+/// Arguments of `gazegrammar replay`.
+#[derive(Args, Debug)]
+#[command(after_help = "Examples:\n  \
+    gazegrammar replay target/demo.mcap\n  \
+    gazegrammar replay target/demo.mcap --grammar my.grammar\n\n\
+    Exit status: 0 the replay made the recorded decisions (or, with --grammar, the what-if \
+    ran), 1 it diverged, 2 the file is unreadable, damaged or its grammar does not load.")]
+pub struct ReplayArgs {
+    /// The recording (MCAP).
+    file: PathBuf,
+    /// Replay with this grammar instead of the recorded one: what would it have done?
+    #[arg(long)]
+    grammar: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    format: Format,
+}
+
+/// Output formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Format {
+    /// Lines for people.
+    Human,
+    /// One JSON object.
+    Json,
+}
+
+/// Runs the command.
+pub fn run(args: &ReplayArgs) -> ExitCode {
+    let grammar = match &args.grammar {
+        Some(path) => match SourceFile::read(path) {
+            Ok(f) => Some(f),
+            Err(e) => {
+                eprintln!("error: {}: {e}", path.display());
+                return ExitCode::from(2);
+            }
+        },
+        None => None,
+    };
+    let file = match File::open(&args.file) {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: {}: {e}", args.file.display());
+            return ExitCode::from(2);
+        }
+    };
+    let report = match replay(BufReader::new(file), grammar.as_ref()) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {}: {e}", args.file.display());
+            return ExitCode::from(2);
+        }
+    };
+    match args.format {
+        Format::Json => match serde_json::to_string_pretty(&report) {
+            Ok(text) => println!("{text}"),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        },
+        Format::Human => print_human(&report),
+    }
+    if let Some(damage) = &report.damage {
+        eprintln!(
+            "error: {}: damaged after {} messages ({:.3} s replayed): {damage}",
+            args.file.display(),
+            report.messages,
+            report.duration_s
+        );
+        return ExitCode::from(2);
+    }
+    if report.divergence.is_some() {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn side(d: &Option<gazegrammar::record::replay::Decision>) -> String {
+    d.as_ref()
+        .map_or_else(|| "(nothing)".to_string(), ToString::to_string)
+}
+
+fn print_difference(d: &Difference) {
+    println!("  recorded: {}", side(&d.recorded));
+    println!("  replayed: {}", side(&d.replayed));
+}
+
+fn print_human(r: &ReplayReport) {
+    println!(
+        "replayed {} messages, {:.3} s of session with grammar {} (recorded with {})",
+        r.messages, r.duration_s, r.grammar, r.recorded_grammar
+    );
+    if let Some(d) = &r.divergence {
+        println!("diverged after {} equal events:", r.matched);
+        print_difference(d);
+    } else if r.what_if {
+        println!(
+            "what-if: {} decisions differ ({} events equal)",
+            r.differences.len(),
+            r.matched
+        );
+        for d in &r.differences {
+            println!("difference:");
+            print_difference(d);
+        }
+    } else {
+        println!("identical: {} engine events as recorded", r.matched);
+    }
+}

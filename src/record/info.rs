@@ -1,0 +1,85 @@
+//! What a recording holds: its channels with message counts, the time span, the attachments
+//! and the session's metadata (the grammar it was made with). Streams the file.
+
+use std::collections::BTreeMap;
+use std::io::Read;
+
+use serde::Serialize;
+
+use super::attachment;
+use super::reader::{Item, RecordingReader};
+
+/// One channel's summary.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ChannelInfo {
+    /// Its ROS 2 type.
+    pub schema: String,
+    /// Its messages.
+    pub messages: u64,
+}
+
+/// A recording's summary.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Info {
+    /// Channels by topic.
+    pub channels: BTreeMap<String, ChannelInfo>,
+    /// Every message.
+    pub messages: u64,
+    /// First and last log time, seconds.
+    pub start_s: f64,
+    /// Last log time, seconds.
+    pub end_s: f64,
+    /// Attachments by name, with their size in bytes.
+    pub attachments: BTreeMap<String, usize>,
+    /// The session's metadata.
+    pub metadata: BTreeMap<String, String>,
+    /// The grammar's name (from the metadata) and its file.
+    pub grammar: Option<String>,
+    /// The damage that ended the file early, if any.
+    pub damage: Option<String>,
+}
+
+impl Info {
+    /// Seconds between the first and the last message.
+    pub fn duration_s(&self) -> f64 {
+        (self.end_s - self.start_s).max(0.0)
+    }
+}
+
+/// Reads the summary of the recording in `source`.
+pub fn info<R: Read>(source: R) -> Info {
+    let mut info = Info::default();
+    let mut first = true;
+    for item in RecordingReader::new(source) {
+        match item {
+            Err(e) => info.damage = Some(e.to_string()),
+            Ok(Item::Message {
+                channel,
+                log_time_ns,
+                ..
+            }) => {
+                let t = log_time_ns as f64 * 1e-9;
+                if first {
+                    info.start_s = t;
+                    first = false;
+                }
+                info.end_s = info.end_s.max(t);
+                info.messages += 1;
+                let c = info.channels.entry(channel.topic.to_string()).or_default();
+                c.schema = channel.schema.to_string();
+                c.messages += 1;
+            }
+            Ok(Item::Attachment { name, data }) => {
+                if let Some(path) = name.strip_prefix(attachment::GRAMMAR) {
+                    info.grammar = Some(path.to_string());
+                }
+                info.attachments.insert(name, data.len());
+            }
+            Ok(Item::Metadata { name, entries }) if name == attachment::SESSION_METADATA => {
+                info.metadata = entries;
+            }
+            Ok(Item::Metadata { .. }) => {}
+        }
+    }
+    info
+}

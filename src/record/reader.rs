@@ -1,0 +1,174 @@
+//! Streaming a recording: records in file order (which our writer keeps in log-time order),
+//! with memory bounded by one chunk, never the file. A truncated or corrupt file yields
+//! everything before the damage, then one typed error.
+
+use std::collections::BTreeMap;
+use std::io::{self, Read};
+use std::sync::Arc;
+
+use mcap::records::Record;
+use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
+use thiserror::Error;
+
+/// The largest record we accept, bytes (a corrupt length cannot make us allocate more).
+pub const RECORD_LIMIT: usize = 64 << 20;
+
+/// A file that cannot be read further.
+#[derive(Debug, Error)]
+pub enum ReadError {
+    /// The file could not be read.
+    #[error("reading the file: {0}")]
+    Io(#[from] io::Error),
+    /// The bytes are not (any more) a valid MCAP file: truncated, corrupt, or not MCAP.
+    #[error("not a valid MCAP file from here on: {0}")]
+    Mcap(#[from] mcap::McapError),
+    /// A message on a channel that was never declared.
+    #[error("message on undeclared channel {0}")]
+    UnknownChannel(u16),
+}
+
+/// A channel of the file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Channel {
+    /// Its topic.
+    pub topic: Arc<str>,
+    /// Its schema's name (the ROS 2 type), empty when it has none.
+    pub schema: Arc<str>,
+    /// Its message encoding (`cdr`).
+    pub encoding: Arc<str>,
+}
+
+/// One record of interest.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Item {
+    /// A message.
+    Message {
+        /// Its channel.
+        channel: Channel,
+        /// Log time, nanoseconds.
+        log_time_ns: u64,
+        /// The payload.
+        data: Vec<u8>,
+    },
+    /// An attachment.
+    Attachment {
+        /// Its name.
+        name: String,
+        /// Its bytes.
+        data: Vec<u8>,
+    },
+    /// A metadata record.
+    Metadata {
+        /// Its name.
+        name: String,
+        /// Its entries.
+        entries: BTreeMap<String, String>,
+    },
+}
+
+/// Reads a recording's records one by one.
+pub struct RecordingReader<R: Read> {
+    source: R,
+    reader: LinearReader,
+    schemas: BTreeMap<u16, Arc<str>>,
+    channels: BTreeMap<u16, Channel>,
+    done: bool,
+}
+
+impl<R: Read> RecordingReader<R> {
+    /// A reader of `source` (the whole file from its first byte).
+    pub fn new(source: R) -> Self {
+        let options = LinearReaderOptions::default().with_record_length_limit(RECORD_LIMIT);
+        RecordingReader {
+            source,
+            reader: LinearReader::new_with_options(options),
+            schemas: BTreeMap::new(),
+            channels: BTreeMap::new(),
+            done: false,
+        }
+    }
+
+    /// The next item; `None` at the end of the file or after an error.
+    pub fn next_item(&mut self) -> Option<Result<Item, ReadError>> {
+        if self.done {
+            return None;
+        }
+        let result = self.advance();
+        if !matches!(result, Some(Ok(_))) {
+            self.done = true;
+        }
+        result
+    }
+
+    fn advance(&mut self) -> Option<Result<Item, ReadError>> {
+        while let Some(event) = self.reader.next_event() {
+            let record = match event {
+                Ok(LinearReadEvent::ReadRequest(need)) => {
+                    let read = loop {
+                        match self.source.read(self.reader.insert(need)) {
+                            Ok(n) => break n,
+                            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+                            Err(e) => return Some(Err(e.into())),
+                        }
+                    };
+                    self.reader.notify_read(read);
+                    continue;
+                }
+                Ok(LinearReadEvent::Record { data, opcode }) => mcap::parse_record(opcode, data),
+                Err(e) => return Some(Err(e.into())),
+            };
+            match record {
+                Err(e) => return Some(Err(e.into())),
+                Ok(Record::Schema { header, .. }) => {
+                    self.schemas.insert(header.id, header.name.into());
+                }
+                Ok(Record::Channel(c)) => {
+                    let schema = self
+                        .schemas
+                        .get(&c.schema_id)
+                        .cloned()
+                        .unwrap_or_else(|| "".into());
+                    self.channels.insert(
+                        c.id,
+                        Channel {
+                            topic: c.topic.into(),
+                            schema,
+                            encoding: c.message_encoding.into(),
+                        },
+                    );
+                }
+                Ok(Record::Message { header, data }) => {
+                    return Some(match self.channels.get(&header.channel_id) {
+                        Some(channel) => Ok(Item::Message {
+                            channel: channel.clone(),
+                            log_time_ns: header.log_time,
+                            data: data.into_owned(),
+                        }),
+                        None => Err(ReadError::UnknownChannel(header.channel_id)),
+                    });
+                }
+                Ok(Record::Attachment { header, data, .. }) => {
+                    return Some(Ok(Item::Attachment {
+                        name: header.name,
+                        data: data.into_owned(),
+                    }));
+                }
+                Ok(Record::Metadata(m)) => {
+                    return Some(Ok(Item::Metadata {
+                        name: m.name,
+                        entries: m.metadata,
+                    }));
+                }
+                Ok(_) => {}
+            }
+        }
+        None
+    }
+}
+
+impl<R: Read> Iterator for RecordingReader<R> {
+    type Item = Result<Item, ReadError>;
+    fn next(&mut self) -> Option<Self::Item> {
+        self.next_item()
+    }
+}

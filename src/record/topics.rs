@@ -1,0 +1,71 @@
+//! The channels of a recording: topic and ROS 2 type.
+
+use crate::ros2msg::Message;
+use crate::ros2msg::gazegrammar_msgs as gg;
+use crate::ros2msg::geometry_msgs::{PointStamped, PoseStamped};
+use crate::ros2msg::tf2_msgs::TFMessage;
+use crate::ros2msg::vision_msgs::Detection2DArray;
+use crate::ros2msg::visualization_msgs::MarkerArray;
+
+/// Raw gaze samples.
+pub const GAZE: &str = "/gaze/sample";
+/// The depth around each gaze sample.
+pub const DEPTH: &str = "/gaze/depth";
+/// The 3D gaze point.
+pub const GAZE_POINT: &str = "/gaze/point";
+/// Head poses (for other tools).
+pub const HEAD_POSE: &str = "/head/pose";
+/// Head poses exactly as received (the replay's input).
+pub const HEAD_POSE_RAW: &str = "/head/pose/raw";
+/// Detector frames (centre and size, for other tools).
+pub const DETECTIONS: &str = "/detections";
+/// Detector frames exactly as reported (the replay's input).
+pub const DETECTIONS_RAW: &str = "/detections/raw";
+/// Observations and intent.
+pub const OBSERVATION: &str = "/observation";
+/// Grammar transitions taken.
+pub const TRANSITION: &str = "/engine/transition";
+/// Every engine event.
+pub const EVENT: &str = "/engine/event";
+/// Plan steps issued.
+pub const ACTION_COMMAND: &str = "/action/command";
+/// Plan steps ended.
+pub const ACTION_RESULT: &str = "/action/result";
+/// The glove reading the classifier read.
+pub const GLOVE_READING: &str = "/glove/reading";
+/// The classified grasp.
+pub const GRASP_STATE: &str = "/glove/grasp";
+/// The devices after each tick.
+pub const ROBOT_STATE: &str = "/robot/state";
+/// The moving frames.
+pub const TF: &str = "/tf";
+/// The fixed frames.
+pub const TF_STATIC: &str = "/tf_static";
+/// Objects, gaze ray and point, tool.
+pub const MARKERS: &str = "/scene/markers";
+
+/// Every channel: topic, schema name, schema text.
+pub const ALL: [(&str, &str, &str); 18] = [
+    channel::<gg::GazeSample>(GAZE),
+    channel::<gg::DepthRoi>(DEPTH),
+    channel::<PointStamped>(GAZE_POINT),
+    channel::<PoseStamped>(HEAD_POSE),
+    channel::<gg::HeadPose>(HEAD_POSE_RAW),
+    channel::<Detection2DArray>(DETECTIONS),
+    channel::<gg::Detections>(DETECTIONS_RAW),
+    channel::<gg::Observation>(OBSERVATION),
+    channel::<gg::Transition>(TRANSITION),
+    channel::<gg::EngineEvent>(EVENT),
+    channel::<gg::ActionCommand>(ACTION_COMMAND),
+    channel::<gg::ActionResult>(ACTION_RESULT),
+    channel::<gg::GloveReading>(GLOVE_READING),
+    channel::<gg::GraspState>(GRASP_STATE),
+    channel::<gg::RobotState>(ROBOT_STATE),
+    channel::<TFMessage>(TF),
+    channel::<TFMessage>(TF_STATIC),
+    channel::<MarkerArray>(MARKERS),
+];
+
+const fn channel<M: Message>(topic: &'static str) -> (&'static str, &'static str, &'static str) {
+    (topic, M::TYPE_NAME, M::SCHEMA)
+}
