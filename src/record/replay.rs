@@ -28,7 +28,8 @@ use crate::ros2msg::{CdrError, decode};
 use crate::session::{NoRecorder, Session};
 use crate::sim::world::{WorldError, session};
 
-/// Why a replay could not run (as opposed to a divergence, which is its result).
+/// Why a replay could not start, or (for a message that does not decode or convert, or an input
+/// the engine refuses) where the file is damaged: the replay stops there and reports it.
 #[derive(Debug, Error)]
 pub enum ReplayError {
     /// The file has no grammar, objects or actions attachment.
@@ -325,82 +326,17 @@ pub fn replay<R: Read>(
         };
         let time_s = log_time_ns as f64 * 1e-9;
         report.duration_s = report.duration_s.max(time_s);
-        let cdr = |source| ReplayError::Cdr {
-            topic: topic.to_string(),
-            time_s,
-            source,
-        };
-        let convert = |source| ReplayError::Convert {
-            topic: topic.to_string(),
-            time_s,
-            source,
-        };
-        let input = |source| ReplayError::Input { time_s, source };
-        match &*topic {
-            topics::HEAD_POSE_RAW => {
-                let m: gg::HeadPose = decode(&data).map_err(cdr)?;
-                // A refused pose is not used, as in the recorded session.
-                let _ = run.session.on_head_pose((&m).into());
+        match run.feed(&topic, time_s, &data, &mut report) {
+            Ok(Some(divergence)) => {
+                report.divergence = Some(divergence);
+                return Ok(report);
             }
-            topics::DETECTIONS_RAW => {
-                let m: gg::Detections = decode(&data).map_err(cdr)?;
-                let frame = (&m).try_into().map_err(convert)?;
-                let _ = run.session.on_detections(&frame);
+            Ok(None) => {}
+            Err(e) => {
+                report.damage = Some(e.to_string());
+                break;
             }
-            topics::GAZE => {
-                let m: gg::GazeSample = decode(&data).map_err(cdr)?;
-                run.pending_gaze = Some((&m).into());
-            }
-            topics::DEPTH => {
-                let m: gg::DepthRoi = decode(&data).map_err(cdr)?;
-                let roi = (&m).try_into().map_err(convert)?;
-                if let Some(sample) = run.pending_gaze.take() {
-                    run.session
-                        .on_gaze(&sample, &roi, &mut run.events)
-                        .map_err(input)?;
-                }
-            }
-            topics::EVENT => {
-                let m: gg::EngineEvent = decode(&data).map_err(cdr)?;
-                run.recorded.push_back((
-                    m.header.stamp.nanos(),
-                    Decision {
-                        time_s: m.header.stamp.seconds(),
-                        kind: m.kind,
-                        text: m.text,
-                        state: m.state,
-                    },
-                ));
-            }
-            topics::ACTION_COMMAND => {
-                let m: gg::ActionCommand = decode(&data).map_err(cdr)?;
-                if matches!(
-                    m.primitive,
-                    gg::ActionCommand::PRIMITIVE_GLOVE_CLOSE
-                        | gg::ActionCommand::PRIMITIVE_GLOVE_OPEN
-                ) {
-                    run.glove_command_ns = Some(m.header.stamp.nanos());
-                }
-            }
-            topics::ROBOT_STATE => {
-                let m: gg::RobotState = decode(&data).map_err(cdr)?;
-                let t = m.header.stamp.nanos();
-                let mut status = glove_status(&m).map_err(convert)?;
-                // The status is read after the tick; a glove command issued in the tick
-                // started after the poll, which saw the fingers still.
-                if status == GloveStatus::Moving && run.glove_command_ns == Some(t) {
-                    status = GloveStatus::Still;
-                }
-                run.feed.set(status, (&m.glove).into());
-                run.session.tick(m.time_s, &mut run.events).map_err(input)?;
-                if let Some(d) = run.compare(t, &mut report) {
-                    report.divergence = Some(d);
-                    return Ok(report);
-                }
-            }
-            _ => {}
         }
-        run.take_events();
     }
     if report.damage.is_none()
         && let Some(run) = running.as_mut()
@@ -412,6 +348,94 @@ pub fn replay<R: Read>(
 }
 
 impl Running {
+    /// Feeds one message; a divergence ends the replay, an error is damage.
+    fn feed(
+        &mut self,
+        topic: &str,
+        time_s: f64,
+        data: &[u8],
+        report: &mut ReplayReport,
+    ) -> Result<Option<Difference>, ReplayError> {
+        let cdr = |source| ReplayError::Cdr {
+            topic: topic.to_string(),
+            time_s,
+            source,
+        };
+        let convert = |source| ReplayError::Convert {
+            topic: topic.to_string(),
+            time_s,
+            source,
+        };
+        let input = |source| ReplayError::Input { time_s, source };
+        match topic {
+            topics::HEAD_POSE_RAW => {
+                let m: gg::HeadPose = decode(data).map_err(cdr)?;
+                // A refused pose is not used, as in the recorded session.
+                let _ = self.session.on_head_pose((&m).into());
+            }
+            topics::DETECTIONS_RAW => {
+                let m: gg::Detections = decode(data).map_err(cdr)?;
+                let frame = (&m).try_into().map_err(convert)?;
+                let _ = self.session.on_detections(&frame);
+            }
+            topics::GAZE => {
+                let m: gg::GazeSample = decode(data).map_err(cdr)?;
+                self.pending_gaze = Some((&m).into());
+            }
+            topics::DEPTH => {
+                let m: gg::DepthRoi = decode(data).map_err(cdr)?;
+                let roi = (&m).try_into().map_err(convert)?;
+                if let Some(sample) = self.pending_gaze.take() {
+                    self.session
+                        .on_gaze(&sample, &roi, &mut self.events)
+                        .map_err(input)?;
+                }
+            }
+            topics::EVENT => {
+                let m: gg::EngineEvent = decode(data).map_err(cdr)?;
+                self.recorded.push_back((
+                    m.header.stamp.nanos(),
+                    Decision {
+                        time_s: m.header.stamp.seconds(),
+                        kind: m.kind,
+                        text: m.text,
+                        state: m.state,
+                    },
+                ));
+            }
+            topics::ACTION_COMMAND => {
+                let m: gg::ActionCommand = decode(data).map_err(cdr)?;
+                if matches!(
+                    m.primitive,
+                    gg::ActionCommand::PRIMITIVE_GLOVE_CLOSE
+                        | gg::ActionCommand::PRIMITIVE_GLOVE_OPEN
+                ) {
+                    self.glove_command_ns = Some(m.header.stamp.nanos());
+                }
+            }
+            topics::ROBOT_STATE => {
+                let m: gg::RobotState = decode(data).map_err(cdr)?;
+                let t = m.header.stamp.nanos();
+                let mut status = glove_status(&m).map_err(convert)?;
+                // The status is read after the tick; a glove command issued in the tick
+                // started after the poll, which saw the fingers still.
+                if status == GloveStatus::Moving && self.glove_command_ns == Some(t) {
+                    status = GloveStatus::Still;
+                }
+                self.feed.set(status, (&m.glove).into());
+                self.session
+                    .tick(m.time_s, &mut self.events)
+                    .map_err(input)?;
+                let divergence = self.compare(t, report);
+                self.take_events();
+                return Ok(divergence);
+            }
+            _ => {}
+        }
+        self.take_events();
+        Ok(None)
+    }
+
     /// Moves the session's new events into the replayed queue.
     fn take_events(&mut self) {
         let machine = self.session.engine().machine();

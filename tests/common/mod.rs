@@ -3,4 +3,5 @@
 
 pub mod assist;
 pub mod peers;
+pub mod recording;
 pub mod spin;
