@@ -166,6 +166,10 @@ fn every_type_matches_its_msg_file_and_embeds_its_dependencies() {
         GloveReading,
         GraspState,
         RobotState,
+        Detection,
+        Detections,
+        HeadPose,
+        OperatorInput,
     );
     // Every .msg file in the repository has its type.
     let mut files = 0;

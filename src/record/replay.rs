@@ -391,6 +391,13 @@ impl Running {
                         .map_err(input)?;
                 }
             }
+            topics::OPERATOR_INPUT => {
+                let m: gg::OperatorInput = decode(data).map_err(cdr)?;
+                let given = (&m).try_into().map_err(convert)?;
+                self.session
+                    .handle(&given, &mut self.events)
+                    .map_err(input)?;
+            }
             topics::EVENT => {
                 let m: gg::EngineEvent = decode(data).map_err(cdr)?;
                 self.recorded.push_back((

@@ -37,6 +37,8 @@ pub const GLOVE_READING: &str = "/glove/reading";
 pub const GRASP_STATE: &str = "/glove/grasp";
 /// The devices after each tick.
 pub const ROBOT_STATE: &str = "/robot/state";
+/// Faults, emergency stops and resets given to the session.
+pub const OPERATOR_INPUT: &str = "/session/input";
 /// The moving frames.
 pub const TF: &str = "/tf";
 /// The fixed frames.
@@ -45,7 +47,7 @@ pub const TF_STATIC: &str = "/tf_static";
 pub const MARKERS: &str = "/scene/markers";
 
 /// Every channel: topic, schema name, schema text.
-pub const ALL: [(&str, &str, &str); 18] = [
+pub const ALL: [(&str, &str, &str); 19] = [
     channel::<gg::GazeSample>(GAZE),
     channel::<gg::DepthRoi>(DEPTH),
     channel::<PointStamped>(GAZE_POINT),
@@ -61,6 +63,7 @@ pub const ALL: [(&str, &str, &str); 18] = [
     channel::<gg::GloveReading>(GLOVE_READING),
     channel::<gg::GraspState>(GRASP_STATE),
     channel::<gg::RobotState>(ROBOT_STATE),
+    channel::<gg::OperatorInput>(OPERATOR_INPUT),
     channel::<TFMessage>(TF),
     channel::<TFMessage>(TF_STATIC),
     channel::<MarkerArray>(MARKERS),

@@ -259,6 +259,10 @@ impl<W: Write + Seek> McapRecorder<W> {
                     &pconv::grasp_state(time_s, state),
                 )
             }
+            Record::Input(input) => match econv::operator_input(input) {
+                Some(m) => self.write(topics::OPERATOR_INPUT, m.time_s, &m),
+                None => Ok(()),
+            },
             Record::Devices(d) => {
                 self.state = d.state;
                 let devices = econv::Devices {

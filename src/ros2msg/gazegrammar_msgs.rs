@@ -368,3 +368,31 @@ message!(
     "geometry_msgs" / "Point",
     "geometry_msgs" / "Quaternion"
 );
+
+/// A fault, emergency stop or reset given to the engine.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct OperatorInput {
+    /// When.
+    pub header: Header,
+    /// The session clock's exact seconds (the stamp is this to the nanosecond).
+    pub time_s: f64,
+    /// [`OperatorInput::FAULT`], ...
+    pub kind: u8,
+    /// What happened, for a fault.
+    pub reason: String,
+}
+message!(
+    OperatorInput,
+    "gazegrammar_msgs" / "OperatorInput",
+    "std_msgs" / "Header",
+    "builtin_interfaces" / "Time"
+);
+
+impl OperatorInput {
+    /// A fault the controller detected.
+    pub const FAULT: u8 = 0;
+    /// The emergency stop.
+    pub const EMERGENCY_STOP: u8 = 1;
+    /// A reset by the operator.
+    pub const RESET: u8 = 2;
+}

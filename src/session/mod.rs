@@ -141,7 +141,7 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
         };
         let observation = self.observer.on_gaze(sample, point, &NoDepth);
         self.recorder.record(Record::Observation(&observation));
-        self.handle(&Input::Observation(observation), events)?;
+        self.feed(&Input::Observation(observation), events)?;
         Ok(observation)
     }
 
@@ -155,8 +155,8 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
             reading: &reading,
             state,
         });
-        self.handle(&Input::Grasp { time_s, state }, events)?;
-        self.handle(&Input::Tick { time_s }, events)?;
+        self.feed(&Input::Grasp { time_s, state }, events)?;
+        self.feed(&Input::Tick { time_s }, events)?;
         let engine = &self.engine;
         self.recorder.record(Record::Devices(&Devices {
             time_s,
@@ -169,8 +169,21 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
         Ok(())
     }
 
-    /// Any other input (faults, emergency stop, reset).
+    /// Any other input (faults, emergency stop, reset); they are recorded, an observation, a
+    /// grasp or a tick given here is not (they are recorded as the gaze samples, glove readings
+    /// and ticks they come from).
     pub fn handle(&mut self, input: &Input, events: &mut Vec<Event>) -> Result<(), InputError> {
+        if matches!(
+            input,
+            Input::Fault { .. } | Input::EmergencyStop { .. } | Input::Reset { .. }
+        ) {
+            self.recorder.record(Record::Input(input));
+        }
+        self.feed(input, events)
+    }
+
+    /// Hands an input to the engine; its events are recorded.
+    fn feed(&mut self, input: &Input, events: &mut Vec<Event>) -> Result<(), InputError> {
         let first = events.len();
         self.engine.handle(input, events)?;
         for event in &events[first..] {

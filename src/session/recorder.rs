@@ -51,6 +51,8 @@ pub enum Record<'a> {
     },
     /// After a tick: the devices and the machine's state.
     Devices(&'a Devices),
+    /// A fault, emergency stop or reset given to [`Session::handle`](super::Session::handle).
+    Input(&'a crate::engine::Input),
 }
 
 /// The devices after a control-loop tick.

@@ -6,7 +6,9 @@ use super::super::std_msgs::Header;
 use super::ConvertError;
 use super::frames;
 use super::perception::{point, quaternion};
-use crate::engine::{ArmStatus, Event, EventKind, FaultReason, GloveStatus, Pose, Primitive};
+use crate::engine::{
+    ArmStatus, Event, EventKind, FaultReason, GloveStatus, Input, Pose, Primitive,
+};
 use crate::machine::{Machine, StateId, Trigger};
 use crate::perception::grasp::GloveReading;
 
@@ -258,5 +260,43 @@ pub fn glove_status(m: &gg::RobotState) -> Result<GloveStatus, ConvertError> {
             field: "RobotState.glove_status",
             value,
         }),
+    }
+}
+
+/// A fault, emergency stop or reset as a message; `None` for the other inputs (they are
+/// recorded as what they come from: gaze samples, glove readings, ticks).
+pub fn operator_input(input: &Input) -> Option<gg::OperatorInput> {
+    let (time_s, kind, reason) = match input {
+        Input::Fault { time_s, reason } => (*time_s, gg::OperatorInput::FAULT, reason.clone()),
+        Input::EmergencyStop { time_s } => {
+            (*time_s, gg::OperatorInput::EMERGENCY_STOP, String::new())
+        }
+        Input::Reset { time_s } => (*time_s, gg::OperatorInput::RESET, String::new()),
+        Input::Observation(_) | Input::Grasp { .. } | Input::Tick { .. } => return None,
+    };
+    Some(gg::OperatorInput {
+        header: Header::at(time_s, frames::BASE),
+        time_s,
+        kind,
+        reason,
+    })
+}
+
+impl TryFrom<&gg::OperatorInput> for Input {
+    type Error = ConvertError;
+    fn try_from(m: &gg::OperatorInput) -> Result<Self, ConvertError> {
+        let time_s = m.time_s;
+        match m.kind {
+            gg::OperatorInput::FAULT => Ok(Input::Fault {
+                time_s,
+                reason: m.reason.clone(),
+            }),
+            gg::OperatorInput::EMERGENCY_STOP => Ok(Input::EmergencyStop { time_s }),
+            gg::OperatorInput::RESET => Ok(Input::Reset { time_s }),
+            value => Err(ConvertError::UnknownValue {
+                field: "OperatorInput.kind",
+                value,
+            }),
+        }
     }
 }

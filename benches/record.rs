@@ -1,0 +1,221 @@
+//! Recording and replay. One hour (and ten minutes) of the simulated session — the demo's two
+//! tasks over and over: gaze 60 Hz, head pose 120 Hz, detections 10 Hz, the glove read at every
+//! 60 Hz tick — is recorded to MCAP, then:
+//! - `replay/60min`: the whole file replayed through perception and the engine (target < 2 s);
+//! - `decode/60min`: every message read and CDR-decoded to its type (target ≥ 1 M messages/s);
+//! - `record/sim_60s_*`: a minute of session with and without the MCAP recorder (its cost);
+//! - peak memory of `gazegrammar replay` on the 10 and the 60 minute file (getrusage of the
+//!   child), and the Python `mcap` reader decoding the 60 minute file, printed once.
+
+use std::cell::RefCell;
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{BufReader, Cursor};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::rc::Rc;
+use std::time::Instant;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use gazegrammar::record::replay::replay;
+use gazegrammar::record::writer::create_file;
+use gazegrammar::record::{Item, McapRecorder, Provenance, RecordingReader};
+use gazegrammar::ros2msg::gazegrammar_msgs as gg;
+use gazegrammar::ros2msg::geometry_msgs::{PointStamped, PoseStamped};
+use gazegrammar::ros2msg::tf2_msgs::TFMessage;
+use gazegrammar::ros2msg::vision_msgs::Detection2DArray;
+use gazegrammar::ros2msg::visualization_msgs::MarkerArray;
+use gazegrammar::ros2msg::{Message, decode};
+use gazegrammar::session::Recorder;
+use gazegrammar::sim::setup::load_assist;
+use gazegrammar::sim::world::gaze_rig;
+use gazegrammar::sim::{Noise, SimConfig, Task, World};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn world(recorder: Box<dyn Recorder>) -> World {
+    let (machine, catalog) = load_assist(Path::new(ROOT)).unwrap();
+    let config = SimConfig {
+        seed: 1,
+        subject: 0,
+        noise: Noise::default(),
+    };
+    World::with_recorder(machine, catalog, &["cup", "bowl"], &config, recorder).unwrap()
+}
+
+/// Runs the demo's tasks until `seconds` of session have passed.
+fn run(world: &mut World, seconds: f64) {
+    while world.now_s() < seconds {
+        for task in [Task::PickPlace, Task::PickPourPlace] {
+            world.run_task(task, &mut |_| {}).unwrap();
+        }
+    }
+}
+
+/// Records `minutes` of session to `target/bench-record/<minutes>min.mcap`.
+fn record(minutes: u32) -> PathBuf {
+    let path = Path::new(ROOT).join(format!("target/bench-record/{minutes}min.mcap"));
+    let (machine, catalog) = load_assist(Path::new(ROOT)).unwrap();
+    let provenance = Provenance::read(
+        &Path::new(ROOT).join("grammars/assist.grammar"),
+        &Path::new(ROOT).join("objects.yaml"),
+        &Path::new(ROOT).join("actions"),
+        BTreeMap::new(),
+    )
+    .unwrap();
+    let recorder =
+        create_file(&path, &machine, &catalog.objects, &gaze_rig(), &provenance).unwrap();
+    let shared = Rc::new(RefCell::new(recorder));
+    let started = Instant::now();
+    let mut w = world(Box::new(shared.clone()));
+    run(&mut w, f64::from(minutes) * 60.0);
+    shared.borrow_mut().finish().unwrap();
+    let size = std::fs::metadata(&path).unwrap().len();
+    eprintln!(
+        "recorded {:.0} s of session, {} messages, {:.1} MB, in {:.1} s: {}",
+        w.now_s(),
+        shared.borrow().messages(),
+        size as f64 / 1e6,
+        started.elapsed().as_secs_f64(),
+        path.display()
+    );
+    path
+}
+
+fn messages(path: &Path) -> u64 {
+    RecordingReader::new(BufReader::new(File::open(path).unwrap()))
+        .filter(|i| matches!(i, Ok(Item::Message { .. })))
+        .count() as u64
+}
+
+fn decode_as(schema: &str, data: &[u8]) -> bool {
+    fn ok<M: Message>(data: &[u8]) -> bool {
+        decode::<M>(data).is_ok()
+    }
+    macro_rules! by_type {
+        ($($ty:ty),*) => {
+            $( if schema == <$ty as Message>::TYPE_NAME { return ok::<$ty>(data); } )*
+        };
+    }
+    by_type!(
+        gg::GazeSample,
+        gg::DepthRoi,
+        gg::HeadPose,
+        gg::Detections,
+        gg::Observation,
+        gg::Transition,
+        gg::EngineEvent,
+        gg::ActionCommand,
+        gg::ActionResult,
+        gg::GloveReading,
+        gg::GraspState,
+        gg::RobotState,
+        PointStamped,
+        PoseStamped,
+        Detection2DArray,
+        TFMessage,
+        MarkerArray
+    );
+    false
+}
+
+/// Max RSS of `gazegrammar replay FILE`, kilobytes (the largest child so far).
+fn replay_rss_kb(file: &Path) -> i64 {
+    let status = Command::new(env!("CARGO_BIN_EXE_gazegrammar"))
+        .arg("replay")
+        .arg(file)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    // SAFETY: getrusage writes into the struct we pass.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) };
+    usage.ru_maxrss
+}
+
+fn python_decode(file: &Path) {
+    let python = std::env::var("GAZEGRAMMAR_PYTHON")
+        .unwrap_or_else(|_| format!("{ROOT}/target/peers-venv/bin/python"));
+    let script = "import sys, time\n\
+from mcap.reader import make_reader\n\
+from mcap_ros2.decoder import DecoderFactory\n\
+t = time.perf_counter(); n = 0\n\
+with open(sys.argv[1], 'rb') as f:\n\
+    for _ in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages(log_time_order=False):\n\
+        n += 1\n\
+d = time.perf_counter() - t\n\
+print(f'{n} messages in {d:.2f} s: {n / d / 1e3:.0f} k messages/s')\n";
+    match Command::new(python).args(["-c", script]).arg(file).output() {
+        Ok(out) if out.status.success() => eprintln!(
+            "Python mcap + mcap-ros2-support decoding the 60 min file: {}",
+            String::from_utf8_lossy(&out.stdout).trim()
+        ),
+        _ => eprintln!("Python mcap peer not available (scripts/test-all installs it)"),
+    }
+}
+
+fn benches(c: &mut Criterion) {
+    let ten = record(10);
+    let hour = record(60);
+    let small = replay_rss_kb(&ten);
+    let large = replay_rss_kb(&hour);
+    eprintln!(
+        "peak RSS of `gazegrammar replay`: 10 min file {small} kB, 60 min file {large} kB (max over both runs)"
+    );
+    python_decode(&hour);
+    let count = messages(&hour);
+
+    let mut group = c.benchmark_group("record");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(count));
+    group.bench_function("replay/60min", |b| {
+        b.iter(|| {
+            let report = replay(BufReader::new(File::open(&hour).unwrap()), None).unwrap();
+            assert!(report.divergence.is_none() && report.damage.is_none());
+            report.matched
+        })
+    });
+    group.bench_function("decode/60min", |b| {
+        b.iter(|| {
+            let mut decoded = 0u64;
+            for item in RecordingReader::new(BufReader::new(File::open(&hour).unwrap())) {
+                if let Ok(Item::Message { channel, data, .. }) = item {
+                    decoded += u64::from(decode_as(&channel.schema, &data));
+                }
+            }
+            assert_eq!(decoded, count);
+            decoded
+        })
+    });
+    group.throughput(Throughput::Elements(60 * 60));
+    group.bench_function("sim_60s_no_recorder", |b| {
+        b.iter(|| {
+            let mut w = world(Box::new(gazegrammar::session::NoRecorder));
+            run(&mut w, 60.0);
+            w.now_s()
+        })
+    });
+    group.bench_function("sim_60s_mcap_recorder", |b| {
+        b.iter(|| {
+            let (machine, catalog) = load_assist(Path::new(ROOT)).unwrap();
+            let recorder = McapRecorder::create(
+                Cursor::new(Vec::new()),
+                &machine,
+                &catalog.objects,
+                &gaze_rig(),
+                &Provenance::default(),
+            )
+            .unwrap();
+            let shared = Rc::new(RefCell::new(recorder));
+            let mut w = world(Box::new(shared.clone()));
+            run(&mut w, 60.0);
+            shared.borrow_mut().finish().unwrap();
+            w.now_s()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(record_benches, benches);
+criterion_main!(record_benches);
