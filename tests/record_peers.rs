@@ -142,7 +142,7 @@ fn mcap_and_rosbags_decode_every_channel_to_the_values_we_wrote() {
             Item::Attachment { name, data } => {
                 attachments.insert(name, String::from_utf8(data).unwrap());
             }
-            Item::Metadata { .. } => {}
+            Item::Metadata { .. } | Item::Channel(_) => {}
         }
     }
     assert_eq!(topics.len(), 18, "every channel has messages");

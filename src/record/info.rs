@@ -69,6 +69,10 @@ pub fn info<R: Read>(source: R) -> Info {
                 c.schema = channel.schema.to_string();
                 c.messages += 1;
             }
+            Ok(Item::Channel(channel)) => {
+                let c = info.channels.entry(channel.topic.to_string()).or_default();
+                c.schema = channel.schema.to_string();
+            }
             Ok(Item::Attachment { name, data }) => {
                 if let Some(path) = name.strip_prefix(attachment::GRAMMAR) {
                     info.grammar = Some(path.to_string());

@@ -41,6 +41,8 @@ pub struct Channel {
 /// One record of interest.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Item {
+    /// A channel is declared (before its first message).
+    Channel(Channel),
     /// A message.
     Message {
         /// Its channel.
@@ -128,14 +130,16 @@ impl<R: Read> RecordingReader<R> {
                         .get(&c.schema_id)
                         .cloned()
                         .unwrap_or_else(|| "".into());
-                    self.channels.insert(
-                        c.id,
-                        Channel {
-                            topic: c.topic.into(),
-                            schema,
-                            encoding: c.message_encoding.into(),
-                        },
-                    );
+                    let channel = Channel {
+                        topic: c.topic.into(),
+                        schema,
+                        encoding: c.message_encoding.into(),
+                    };
+                    // Chunks and the summary declare a channel again.
+                    if self.channels.get(&c.id) != Some(&channel) {
+                        self.channels.insert(c.id, channel.clone());
+                        return Some(Ok(Item::Channel(channel)));
+                    }
                 }
                 Ok(Record::Message { header, data }) => {
                     return Some(match self.channels.get(&header.channel_id) {

@@ -286,7 +286,7 @@ pub fn replay<R: Read>(
                 sources.add(&name, &data);
                 continue;
             }
-            Item::Metadata { .. } => continue,
+            Item::Metadata { .. } | Item::Channel(_) => continue,
             Item::Message {
                 channel,
                 log_time_ns,

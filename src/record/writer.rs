@@ -83,6 +83,9 @@ impl<W: Write + Seek> McapRecorder<W> {
             .profile("ros2")
             .library(LIBRARY)
             .compression(Some(Compression::Zstd))
+            // zstd's output depends on its worker count: compress on this thread, so that a
+            // session gives the same bytes on every machine.
+            .compression_threads(0)
             .chunk_size(Some(1 << 20))
             .create(out)?;
         let mut channels = BTreeMap::new();
