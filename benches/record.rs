@@ -110,6 +110,7 @@ fn decode_as(schema: &str, data: &[u8]) -> bool {
         gg::GloveReading,
         gg::GraspState,
         gg::RobotState,
+        gg::OperatorInput,
         PointStamped,
         PoseStamped,
         Detection2DArray,

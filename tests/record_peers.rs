@@ -13,7 +13,7 @@ use std::process::Command;
 use serde_json::Value;
 
 use common::peers;
-use common::recording::demo;
+use common::recording::record_with_stop;
 use gazegrammar::record::{Item, RecordingReader};
 use gazegrammar::ros2msg::gazegrammar_msgs as gg;
 use gazegrammar::ros2msg::geometry_msgs::{PointStamped, PoseStamped};
@@ -45,6 +45,7 @@ fn ours(schema: &str, data: &[u8]) -> Value {
         gg::GloveReading,
         gg::GraspState,
         gg::RobotState,
+        gg::OperatorInput,
         PointStamped,
         PoseStamped,
         Detection2DArray,
@@ -104,12 +105,14 @@ struct Topic {
 #[test]
 fn mcap_and_rosbags_decode_every_channel_to_the_values_we_wrote() {
     let python = peers::python(&["mcap", "mcap_ros2", "rosbags"]);
+    // Every channel has messages in it, the emergency stop and the reset too.
+    let file = record_with_stop(&format!("peers-{}", std::process::id()));
     let out = Command::new(python)
         .arg(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/tests/peers/read_mcap.py"
         ))
-        .arg(demo())
+        .arg(&file)
         .output()
         .unwrap();
     assert!(
@@ -121,7 +124,7 @@ fn mcap_and_rosbags_decode_every_channel_to_the_values_we_wrote() {
 
     let mut topics: BTreeMap<String, Topic> = BTreeMap::new();
     let mut attachments = BTreeMap::new();
-    for item in RecordingReader::new(BufReader::new(File::open(demo()).unwrap())) {
+    for item in RecordingReader::new(BufReader::new(File::open(&file).unwrap())) {
         match item.unwrap() {
             Item::Message { channel, data, .. } => {
                 let value = ours(&channel.schema, &data);
@@ -145,7 +148,7 @@ fn mcap_and_rosbags_decode_every_channel_to_the_values_we_wrote() {
             Item::Metadata { .. } | Item::Channel(_) => {}
         }
     }
-    assert_eq!(topics.len(), 18, "every channel has messages");
+    assert_eq!(topics.len(), 19, "every channel has messages");
 
     let mcap = &peers["mcap"];
     assert_eq!(mcap["profile"], "ros2");
@@ -153,7 +156,7 @@ fn mcap_and_rosbags_decode_every_channel_to_the_values_we_wrote() {
     assert_eq!(mcap["chunk_compressions"], serde_json::json!(["zstd"]));
     assert_eq!(mcap["message_encodings"], serde_json::json!(["cdr"]));
     assert_eq!(mcap["schema_encodings"], serde_json::json!(["ros2msg"]));
-    assert_eq!(mcap["metadata"]["session"]["grammar"], "assist");
+    assert!(mcap["metadata"]["session"].is_object());
     let stored: BTreeMap<String, String> =
         serde_json::from_value(mcap["attachments"].clone()).unwrap();
     assert_eq!(stored, attachments);

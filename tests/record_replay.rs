@@ -9,7 +9,7 @@ use std::io::BufReader;
 
 use proptest::prelude::*;
 
-use common::recording::{demo, gazegrammar, record_demo};
+use common::recording::{demo, gazegrammar, record_demo, record_with_stop};
 use gazegrammar::grammar::SourceFile;
 use gazegrammar::record::info::info;
 use gazegrammar::record::replay::replay;
@@ -172,61 +172,7 @@ proptest! {
 
 #[test]
 fn an_emergency_stop_and_a_reset_are_recorded_and_replayed() {
-    use std::cell::RefCell;
-    use std::rc::Rc;
-
-    use gazegrammar::engine::{EventKind, Input};
-    use gazegrammar::record::Provenance;
-    use gazegrammar::record::writer::create_file;
-    use gazegrammar::sim::setup::load_assist;
-    use gazegrammar::sim::world::gaze_rig;
-    use gazegrammar::sim::{Noise, SimConfig, Task, World};
-
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let (machine, catalog) = load_assist(root).unwrap();
-    let provenance = Provenance::read(
-        &root.join("grammars/assist.grammar"),
-        &root.join("objects.yaml"),
-        &root.join("actions"),
-        Default::default(),
-    )
-    .unwrap();
-    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("estop-{}.mcap", std::process::id()));
-    let recorder =
-        create_file(&path, &machine, &catalog.objects, &gaze_rig(), &provenance).unwrap();
-    let shared = Rc::new(RefCell::new(recorder));
-    let config = SimConfig {
-        seed: 3,
-        subject: 0,
-        noise: Noise::default(),
-    };
-    let mut world = World::with_recorder(
-        machine,
-        catalog,
-        &["cup", "bowl"],
-        &config,
-        Box::new(shared.clone()),
-    )
-    .unwrap();
-    world.run_task(Task::PickPlace, &mut |_| {}).unwrap();
-    let mut events = Vec::new();
-    let now = world.now_s();
-    world
-        .session
-        .handle(&Input::EmergencyStop { time_s: now }, &mut events)
-        .unwrap();
-    world.run_task(Task::PickPourPlace, &mut |_| {}).unwrap();
-    let now = world.now_s();
-    world
-        .session
-        .handle(&Input::Reset { time_s: now }, &mut events)
-        .unwrap();
-    world.run_task(Task::PickPourPlace, &mut |_| {}).unwrap();
-    shared.borrow_mut().finish().unwrap();
-    assert!(events.iter().any(|e| e.kind == EventKind::Halted));
-    assert!(events.iter().any(|e| e.kind == EventKind::Reset));
-
+    let path = record_with_stop(&format!("estop-{}", std::process::id()));
     let report = replay(BufReader::new(File::open(&path).unwrap()), None).unwrap();
     assert!(report.divergence.is_none(), "{:?}", report.divergence);
     assert!(report.damage.is_none());
