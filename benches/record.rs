@@ -5,7 +5,7 @@
 //! - `decode/60min`: every message read and CDR-decoded to its type (target ≥ 1 M messages/s);
 //! - `record/sim_60s_*`: a minute of session with and without the MCAP recorder (its cost);
 //! - peak memory of `gazegrammar replay` on the 10 and the 60 minute file (getrusage of the
-//!   child), and the Python `mcap` reader decoding the 60 minute file, printed once.
+//!   child), and the Python `mcap` reader decoding the 10 minute file, printed once.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -138,18 +138,20 @@ fn replay_rss_kb(file: &Path) -> i64 {
 fn python_decode(file: &Path) {
     let python = std::env::var("GAZEGRAMMAR_PYTHON")
         .unwrap_or_else(|_| format!("{ROOT}/target/peers-venv/bin/python"));
-    let script = "import sys, time\n\
-from mcap.reader import make_reader\n\
-from mcap_ros2.decoder import DecoderFactory\n\
-t = time.perf_counter(); n = 0\n\
-with open(sys.argv[1], 'rb') as f:\n\
-    for _ in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages(log_time_order=False):\n\
-        n += 1\n\
-d = time.perf_counter() - t\n\
-print(f'{n} messages in {d:.2f} s: {n / d / 1e3:.0f} k messages/s')\n";
+    let script = r#"
+import sys, time
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+t = time.perf_counter(); n = 0
+with open(sys.argv[1], 'rb') as f:
+    for _ in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages(log_time_order=False):
+        n += 1
+d = time.perf_counter() - t
+print(f'{n} messages in {d:.2f} s: {n / d / 1e3:.1f} k messages/s')
+"#;
     match Command::new(python).args(["-c", script]).arg(file).output() {
         Ok(out) if out.status.success() => eprintln!(
-            "Python mcap + mcap-ros2-support decoding the 60 min file: {}",
+            "Python mcap + mcap-ros2-support decoding the 10 min file: {}",
             String::from_utf8_lossy(&out.stdout).trim()
         ),
         _ => eprintln!("Python mcap peer not available (scripts/test-all installs it)"),
@@ -164,7 +166,8 @@ fn benches(c: &mut Criterion) {
     eprintln!(
         "peak RSS of `gazegrammar replay`: 10 min file {small} kB, 60 min file {large} kB (max over both runs)"
     );
-    python_decode(&hour);
+    // The Python reader decodes some thousand messages a second: the 10 minute file is enough.
+    python_decode(&ten);
     let count = messages(&hour);
 
     let mut group = c.benchmark_group("record");

@@ -67,11 +67,14 @@ pub fn static_frames(rig: &GazeRig) -> TFMessage {
 #[derive(Clone, Debug)]
 pub struct SceneMarkers {
     rig: GazeRig,
-    /// Objects by track: class name and where they were last gazed at.
-    objects: BTreeMap<u64, (String, Point)>,
+    /// Objects by track: class name, where and when they were last gazed at.
+    objects: BTreeMap<u64, (String, Point, f64)>,
     gaze: Option<Point>,
     head: Option<Isometry3<f64>>,
 }
+
+/// An object not gazed at for this long leaves the scene, seconds.
+pub const OBJECT_MEMORY_S: f64 = 5.0;
 
 const OBJECTS: &str = "objects";
 const LABELS: &str = "labels";
@@ -93,10 +96,10 @@ impl SceneMarkers {
         }
     }
 
-    /// An object gazed at, at `target` (base frame).
-    pub fn object(&mut self, track_id: u64, class: &str, target: &Point3<Base>) {
+    /// An object gazed at, at `target` (base frame), at `time_s`.
+    pub fn object(&mut self, track_id: u64, class: &str, target: &Point3<Base>, time_s: f64) {
         self.objects
-            .insert(track_id, (class.to_string(), point(target)));
+            .insert(track_id, (class.to_string(), point(target), time_s));
     }
 
     /// The latest 3D gaze point (`None` when the sample had none).
@@ -109,8 +112,9 @@ impl SceneMarkers {
         self.head = Some(head_to_world);
     }
 
-    /// Every marker at `time_s`, the tool at `tool`.
-    pub fn markers(&self, time_s: f64, tool: &Pose) -> MarkerArray {
+    /// Every marker at `time_s`, the tool at `tool`; objects not gazed at for
+    /// [`OBJECT_MEMORY_S`] are deleted.
+    pub fn markers(&mut self, time_s: f64, tool: &Pose) -> MarkerArray {
         let header = Header::at(time_s, frames::BASE);
         let marker = |ns: &str, id: i32, kind: i32| Marker {
             header: header.clone(),
@@ -122,8 +126,24 @@ impl SceneMarkers {
             ..Marker::default()
         };
         let mut markers = vec![];
-        for (&track, (class, at)) in &self.objects {
-            let id = i32::try_from(track).unwrap_or(i32::MAX);
+        let id_of = |track: u64| i32::try_from(track).unwrap_or(i32::MAX);
+        let expired: Vec<u64> = self
+            .objects
+            .iter()
+            .filter(|(_, (_, _, seen_s))| time_s - seen_s > OBJECT_MEMORY_S)
+            .map(|(&track, _)| track)
+            .collect();
+        for track in expired {
+            self.objects.remove(&track);
+            for ns in [OBJECTS, LABELS] {
+                markers.push(Marker {
+                    action: Marker::DELETE,
+                    ..marker(ns, id_of(track), Marker::CYLINDER)
+                });
+            }
+        }
+        for (&track, (class, at, _)) in &self.objects {
+            let id = id_of(track);
             markers.push(Marker {
                 pose: PoseMsg {
                     position: *at,

@@ -220,7 +220,7 @@ impl<W: Write + Seek> McapRecorder<W> {
                             .objects
                             .class(g.class)
                             .map_or_else(|| "?".to_string(), |c| c.name.clone());
-                        self.scene.object(g.track_id, &class, target);
+                        self.scene.object(g.track_id, &class, target, o.time_s);
                     }
                 } else {
                     self.scene.gaze(None);
