@@ -2,10 +2,11 @@
 //! tasks over and over: gaze 60 Hz, head pose 120 Hz, detections 10 Hz, the glove read at every
 //! 60 Hz tick — is recorded to MCAP, then:
 //! - `replay/60min`: the whole file replayed through perception and the engine (target < 2 s);
+//! - `read/60min`: every message read (decompressed, MCAP records parsed), not decoded;
 //! - `decode/60min`: every message read and CDR-decoded to its type (target ≥ 1 M messages/s);
 //! - `record/sim_60s_*`: a minute of session with and without the MCAP recorder (its cost);
-//! - peak memory of `gazegrammar replay` on the 10 and the 60 minute file (getrusage of the
-//!   child), and the Python `mcap` reader decoding the 10 minute file, printed once.
+//! - peak memory of `gazegrammar replay` on the 10 and the 60 minute file (`/usr/bin/time`),
+//!   and the Python `mcap` reader decoding the 10 minute file, printed once.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -22,6 +23,7 @@ use gazegrammar::record::writer::create_file;
 use gazegrammar::record::{Item, McapRecorder, Provenance, RecordingReader};
 use gazegrammar::ros2msg::gazegrammar_msgs as gg;
 use gazegrammar::ros2msg::geometry_msgs::{PointStamped, PoseStamped};
+use gazegrammar::ros2msg::sensor_msgs::CameraInfo;
 use gazegrammar::ros2msg::tf2_msgs::TFMessage;
 use gazegrammar::ros2msg::vision_msgs::Detection2DArray;
 use gazegrammar::ros2msg::visualization_msgs::MarkerArray;
@@ -88,13 +90,14 @@ fn messages(path: &Path) -> u64 {
         .count() as u64
 }
 
-fn decode_as(schema: &str, data: &[u8]) -> bool {
+/// The CDR decoder of a schema: decodes a payload to its type, true when it decodes.
+fn decoder(schema: &str) -> fn(&[u8]) -> bool {
     fn ok<M: Message>(data: &[u8]) -> bool {
         decode::<M>(data).is_ok()
     }
     macro_rules! by_type {
         ($($ty:ty),*) => {
-            $( if schema == <$ty as Message>::TYPE_NAME { return ok::<$ty>(data); } )*
+            $( if schema == <$ty as Message>::TYPE_NAME { return ok::<$ty>; } )*
         };
     }
     by_type!(
@@ -115,24 +118,33 @@ fn decode_as(schema: &str, data: &[u8]) -> bool {
         PoseStamped,
         Detection2DArray,
         TFMessage,
-        MarkerArray
+        MarkerArray,
+        CameraInfo
     );
-    false
+    |_| false
 }
 
-/// Max RSS of `gazegrammar replay FILE`, kilobytes (the largest child so far).
-fn replay_rss_kb(file: &Path) -> i64 {
-    let status = Command::new(env!("CARGO_BIN_EXE_gazegrammar"))
+/// Max RSS of `gazegrammar replay FILE`, kilobytes, as `/usr/bin/time` reports it (a child
+/// spawned from this process would count this process's pages until its `exec`).
+fn replay_rss_kb(file: &Path) -> Option<u64> {
+    let out = Command::new("/usr/bin/time")
+        .args(["-f", "%M"])
+        .arg(env!("CARGO_BIN_EXE_gazegrammar"))
         .arg("replay")
         .arg(file)
-        .stdout(std::process::Stdio::null())
-        .status()
-        .unwrap();
-    assert!(status.success());
-    // SAFETY: getrusage writes into the struct we pass.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) };
-    usage.ru_maxrss
+        .output()
+        .ok()?;
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stderr)
+        .lines()
+        .last()?
+        .trim()
+        .parse()
+        .ok()
 }
 
 fn python_decode(file: &Path) {
@@ -161,11 +173,12 @@ print(f'{n} messages in {d:.2f} s: {n / d / 1e3:.1f} k messages/s')
 fn benches(c: &mut Criterion) {
     let ten = record(10);
     let hour = record(60);
-    let small = replay_rss_kb(&ten);
-    let large = replay_rss_kb(&hour);
-    eprintln!(
-        "peak RSS of `gazegrammar replay`: 10 min file {small} kB, 60 min file {large} kB (max over both runs)"
-    );
+    match (replay_rss_kb(&ten), replay_rss_kb(&hour)) {
+        (Some(small), Some(large)) => eprintln!(
+            "peak RSS of `gazegrammar replay`: 10 min file {small} kB, 60 min file {large} kB"
+        ),
+        _ => eprintln!("peak RSS not measured: /usr/bin/time is missing"),
+    }
     // The Python reader decodes some thousand messages a second: the 10 minute file is enough.
     python_decode(&ten);
     let count = messages(&hour);
@@ -180,12 +193,21 @@ fn benches(c: &mut Criterion) {
             report.matched
         })
     });
+    group.bench_function("read/60min", |b| b.iter(|| messages(&hour)));
     group.bench_function("decode/60min", |b| {
         b.iter(|| {
             let mut decoded = 0u64;
+            // One decoder per channel, looked up when the channel is declared.
+            let mut decoders = BTreeMap::new();
             for item in RecordingReader::new(BufReader::new(File::open(&hour).unwrap())) {
-                if let Ok(Item::Message { channel, data, .. }) = item {
-                    decoded += u64::from(decode_as(&channel.schema, &data));
+                match item {
+                    Ok(Item::Channel(c)) => {
+                        decoders.insert(c.topic.clone(), decoder(&c.schema));
+                    }
+                    Ok(Item::Message { channel, data, .. }) => {
+                        decoded += u64::from(decoders[&channel.topic](&data));
+                    }
+                    _ => {}
                 }
             }
             assert_eq!(decoded, count);

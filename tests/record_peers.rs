@@ -17,6 +17,7 @@ use common::recording::record_with_stop;
 use gazegrammar::record::{Item, RecordingReader};
 use gazegrammar::ros2msg::gazegrammar_msgs as gg;
 use gazegrammar::ros2msg::geometry_msgs::{PointStamped, PoseStamped};
+use gazegrammar::ros2msg::sensor_msgs::CameraInfo;
 use gazegrammar::ros2msg::tf2_msgs::TFMessage;
 use gazegrammar::ros2msg::vision_msgs::Detection2DArray;
 use gazegrammar::ros2msg::visualization_msgs::MarkerArray;
@@ -50,7 +51,8 @@ fn ours(schema: &str, data: &[u8]) -> Value {
         PoseStamped,
         Detection2DArray,
         TFMessage,
-        MarkerArray
+        MarkerArray,
+        CameraInfo
     );
     panic!("no type for schema {schema}");
 }
@@ -148,7 +150,7 @@ fn mcap_and_rosbags_decode_every_channel_to_the_values_we_wrote() {
             Item::Metadata { .. } | Item::Channel(_) => {}
         }
     }
-    assert_eq!(topics.len(), 19, "every channel has messages");
+    assert_eq!(topics.len(), 20, "every channel has messages");
 
     let mcap = &peers["mcap"];
     assert_eq!(mcap["profile"], "ros2");

@@ -6,9 +6,12 @@ use std::collections::BTreeMap;
 use std::io::{self, Read};
 use std::sync::Arc;
 
-use mcap::records::Record;
+use mcap::records::{Record, op};
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use thiserror::Error;
+
+/// Channel id, sequence, log time and publish time.
+const MESSAGE_HEADER_LEN: usize = 2 + 4 + 8 + 8;
 
 /// The largest record we accept, bytes (a corrupt length cannot make us allocate more).
 pub const RECORD_LIMIT: usize = 64 << 20;
@@ -25,6 +28,9 @@ pub enum ReadError {
     /// A message on a channel that was never declared.
     #[error("message on undeclared channel {0}")]
     UnknownChannel(u16),
+    /// A message record too short for its header.
+    #[error("message record of {0} bytes, shorter than its header")]
+    ShortMessage(usize),
 }
 
 /// A channel of the file.
@@ -46,7 +52,7 @@ pub enum Item {
     /// A message.
     Message {
         /// Its channel.
-        channel: Channel,
+        channel: Arc<Channel>,
         /// Log time, nanoseconds.
         log_time_ns: u64,
         /// The payload.
@@ -73,7 +79,11 @@ pub struct RecordingReader<R: Read> {
     source: R,
     reader: LinearReader,
     schemas: BTreeMap<u16, Arc<str>>,
-    channels: BTreeMap<u16, Channel>,
+    channels: BTreeMap<u16, Arc<Channel>>,
+    /// Topics whose messages are returned (all when `None`).
+    only: Option<Vec<String>>,
+    /// Channels whose messages are skipped without a copy.
+    skipped: std::collections::BTreeSet<u16>,
     done: bool,
 }
 
@@ -86,8 +96,17 @@ impl<R: Read> RecordingReader<R> {
             reader: LinearReader::new_with_options(options),
             schemas: BTreeMap::new(),
             channels: BTreeMap::new(),
+            only: None,
+            skipped: Default::default(),
             done: false,
         }
+    }
+
+    /// Returns only the messages of these topics (the others are not even copied out of
+    /// their chunk); channel declarations, attachments and metadata still come.
+    pub fn only(mut self, topics: &[&str]) -> Self {
+        self.only = Some(topics.iter().map(|t| t.to_string()).collect());
+        self
     }
 
     /// The next item; `None` at the end of the file or after an error.
@@ -116,6 +135,27 @@ impl<R: Read> RecordingReader<R> {
                     self.reader.notify_read(read);
                     continue;
                 }
+                Ok(LinearReadEvent::Record { data, opcode }) if opcode == op::MESSAGE => {
+                    // The hot path, read by hand: channel id u16, sequence u32, log time u64,
+                    // publish time u64 (little-endian), then the payload.
+                    let Some((head, payload)) = data.split_at_checked(MESSAGE_HEADER_LEN) else {
+                        return Some(Err(ReadError::ShortMessage(data.len())));
+                    };
+                    let channel_id = u16::from_le_bytes([head[0], head[1]]);
+                    if self.skipped.contains(&channel_id) {
+                        continue;
+                    }
+                    let mut time = [0; 8];
+                    time.copy_from_slice(&head[6..14]);
+                    return Some(match self.channels.get(&channel_id) {
+                        Some(channel) => Ok(Item::Message {
+                            channel: channel.clone(),
+                            log_time_ns: u64::from_le_bytes(time),
+                            data: payload.to_vec(),
+                        }),
+                        None => Err(ReadError::UnknownChannel(channel_id)),
+                    });
+                }
                 Ok(LinearReadEvent::Record { data, opcode }) => mcap::parse_record(opcode, data),
                 Err(e) => return Some(Err(e.into())),
             };
@@ -136,20 +176,19 @@ impl<R: Read> RecordingReader<R> {
                         encoding: c.message_encoding.into(),
                     };
                     // Chunks and the summary declare a channel again.
-                    if self.channels.get(&c.id) != Some(&channel) {
-                        self.channels.insert(c.id, channel.clone());
+                    if self.channels.get(&c.id).map(|c| &**c) != Some(&channel) {
+                        let wanted = self
+                            .only
+                            .as_ref()
+                            .is_none_or(|only| only.iter().any(|t| **t == *channel.topic));
+                        if wanted {
+                            self.skipped.remove(&c.id);
+                        } else {
+                            self.skipped.insert(c.id);
+                        }
+                        self.channels.insert(c.id, Arc::new(channel.clone()));
                         return Some(Ok(Item::Channel(channel)));
                     }
-                }
-                Ok(Record::Message { header, data }) => {
-                    return Some(match self.channels.get(&header.channel_id) {
-                        Some(channel) => Ok(Item::Message {
-                            channel: channel.clone(),
-                            log_time_ns: header.log_time,
-                            data: data.into_owned(),
-                        }),
-                        None => Err(ReadError::UnknownChannel(header.channel_id)),
-                    });
                 }
                 Ok(Record::Attachment { header, data, .. }) => {
                     return Some(Ok(Item::Attachment {

@@ -269,7 +269,16 @@ pub fn replay<R: Read>(
     source: R,
     grammar: Option<&SourceFile>,
 ) -> Result<ReplayReport, ReplayError> {
-    let mut reader = RecordingReader::new(source);
+    let mut reader = RecordingReader::new(source).only(&[
+        topics::HEAD_POSE_RAW,
+        topics::DETECTIONS_RAW,
+        topics::GAZE,
+        topics::DEPTH,
+        topics::OPERATOR_INPUT,
+        topics::EVENT,
+        topics::ACTION_COMMAND,
+        topics::ROBOT_STATE,
+    ]);
     let mut sources = Sources::default();
     let mut report = ReplayReport::default();
     let mut running: Option<Running> = None;
@@ -281,7 +290,7 @@ pub fn replay<R: Read>(
                 break;
             }
         };
-        let (topic, log_time_ns, data) = match item {
+        let (channel, log_time_ns, data) = match item {
             Item::Attachment { name, data } => {
                 sources.add(&name, &data);
                 continue;
@@ -291,7 +300,7 @@ pub fn replay<R: Read>(
                 channel,
                 log_time_ns,
                 data,
-            } => (channel.topic, log_time_ns, data),
+            } => (channel, log_time_ns, data),
         };
         report.messages += 1;
         let run = match running.as_mut() {
@@ -326,7 +335,7 @@ pub fn replay<R: Read>(
         };
         let time_s = log_time_ns as f64 * 1e-9;
         report.duration_s = report.duration_s.max(time_s);
-        match run.feed(&topic, time_s, &data, &mut report) {
+        match run.feed(&channel.topic, time_s, &data, &mut report) {
             Ok(Some(divergence)) => {
                 report.divergence = Some(divergence);
                 return Ok(report);

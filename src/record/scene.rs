@@ -70,7 +70,8 @@ pub struct SceneMarkers {
     /// Objects by track: class name, where and when they were last gazed at.
     objects: BTreeMap<u64, (String, Point, f64)>,
     gaze: Option<Point>,
-    head: Option<Isometry3<f64>>,
+    /// The latest head pose in the world and its time.
+    head: Option<(f64, Isometry3<f64>)>,
 }
 
 /// An object not gazed at for this long leaves the scene, seconds.
@@ -107,9 +108,14 @@ impl SceneMarkers {
         self.gaze = p.map(point);
     }
 
-    /// The latest head pose in the world.
-    pub fn head(&mut self, head_to_world: Isometry3<f64>) {
-        self.head = Some(head_to_world);
+    /// The latest head pose in the world, at `time_s`.
+    pub fn head(&mut self, time_s: f64, head_to_world: Isometry3<f64>) {
+        self.head = Some((time_s, head_to_world));
+    }
+
+    /// The latest head pose and its time.
+    pub fn head_pose(&self) -> Option<(f64, Isometry3<f64>)> {
+        self.head
     }
 
     /// Every marker at `time_s`, the tool at `tool`; objects not gazed at for
@@ -176,7 +182,7 @@ impl SceneMarkers {
             });
         }
         match (&self.gaze, &self.head) {
-            (Some(at), Some(head)) => {
+            (Some(at), Some((_, head))) => {
                 let camera = self.rig.world_to_base.iso * head * self.rig.camera_to_head.iso;
                 let eye = camera.translation.vector;
                 markers.push(Marker {

@@ -3,6 +3,7 @@
 use crate::ros2msg::Message;
 use crate::ros2msg::gazegrammar_msgs as gg;
 use crate::ros2msg::geometry_msgs::{PointStamped, PoseStamped};
+use crate::ros2msg::sensor_msgs::CameraInfo;
 use crate::ros2msg::tf2_msgs::TFMessage;
 use crate::ros2msg::vision_msgs::Detection2DArray;
 use crate::ros2msg::visualization_msgs::MarkerArray;
@@ -39,6 +40,8 @@ pub const GRASP_STATE: &str = "/glove/grasp";
 pub const ROBOT_STATE: &str = "/robot/state";
 /// Faults, emergency stops and resets given to the session.
 pub const OPERATOR_INPUT: &str = "/session/input";
+/// The scene camera's calibration (once, at the start).
+pub const CAMERA_INFO: &str = "/scene_camera/camera_info";
 /// The moving frames.
 pub const TF: &str = "/tf";
 /// The fixed frames.
@@ -47,7 +50,7 @@ pub const TF_STATIC: &str = "/tf_static";
 pub const MARKERS: &str = "/scene/markers";
 
 /// Every channel: topic, schema name, schema text.
-pub const ALL: [(&str, &str, &str); 19] = [
+pub const ALL: [(&str, &str, &str); 20] = [
     channel::<gg::GazeSample>(GAZE),
     channel::<gg::DepthRoi>(DEPTH),
     channel::<PointStamped>(GAZE_POINT),
@@ -64,6 +67,7 @@ pub const ALL: [(&str, &str, &str); 19] = [
     channel::<gg::GraspState>(GRASP_STATE),
     channel::<gg::RobotState>(ROBOT_STATE),
     channel::<gg::OperatorInput>(OPERATOR_INPUT),
+    channel::<CameraInfo>(CAMERA_INFO),
     channel::<TFMessage>(TF),
     channel::<TFMessage>(TF_STATIC),
     channel::<MarkerArray>(MARKERS),

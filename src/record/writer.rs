@@ -19,6 +19,7 @@ use crate::machine::{Machine, StateId};
 use crate::perception::gaze3d::GazeRig;
 use crate::ros2msg::builtin_interfaces::to_nanos;
 use crate::ros2msg::convert::{engine as econv, frames, perception as pconv};
+use crate::ros2msg::gazegrammar_msgs as gg;
 use crate::ros2msg::geometry_msgs::PoseStamped;
 use crate::ros2msg::tf2_msgs::TFMessage;
 use crate::ros2msg::vision_msgs::Detection2DArray;
@@ -53,8 +54,8 @@ pub struct Provenance {
     pub metadata: BTreeMap<String, String>,
 }
 
-/// Markers are written at most this often, seconds (10 Hz).
-const MARKER_PERIOD_S: f64 = 0.1;
+/// Markers are written at most this often, seconds (5 Hz).
+const MARKER_PERIOD_S: f64 = 0.2;
 
 /// Records a session to an MCAP file.
 pub struct McapRecorder<W: Write + Seek> {
@@ -127,6 +128,8 @@ impl<W: Write + Seek> McapRecorder<W> {
             error: None,
         };
         recorder.write(topics::TF_STATIC, 0.0, &static_frames(rig))?;
+        let camera = pconv::camera_info(0.0, frames::SCENE_CAMERA, &rig.camera);
+        recorder.write(topics::CAMERA_INFO, 0.0, &camera)?;
         Ok(recorder)
     }
 
@@ -176,11 +179,7 @@ impl<W: Write + Seek> McapRecorder<W> {
 
     fn record_item(&mut self, item: Record<'_>) -> Result<(), RecordError> {
         match item {
-            Record::Gaze(s) => self.write(
-                topics::GAZE,
-                s.time_s,
-                &crate::ros2msg::gazegrammar_msgs::GazeSample::from(s),
-            ),
+            Record::Gaze(s) => self.write(topics::GAZE, s.time_s, &gg::GazeSample::from(s)),
             Record::Depth { time_s, roi } => {
                 self.write(topics::DEPTH, time_s, &pconv::depth_roi(time_s, roi))
             }
@@ -198,19 +197,15 @@ impl<W: Write + Seek> McapRecorder<W> {
                     && let Some(q) = nalgebra::UnitQuaternion::try_new(p.orientation, 1e-9)
                 {
                     let iso = nalgebra::Isometry3::from_parts(p.position_m.into(), q);
-                    self.scene.head(iso);
-                    let tf = TFMessage {
-                        transforms: vec![transform(p.time_s, frames::WORLD, frames::HEAD, &iso)],
-                    };
-                    self.write(topics::TF, p.time_s, &tf)?;
+                    self.scene.head(p.time_s, iso);
                 }
                 self.write(topics::HEAD_POSE, p.time_s, &message)?;
-                let raw = crate::ros2msg::gazegrammar_msgs::HeadPose::from(p);
+                let raw = gg::HeadPose::from(p);
                 self.write(topics::HEAD_POSE_RAW, p.time_s, &raw)
             }
             Record::Detections(f) => {
                 self.write(topics::DETECTIONS, f.time_s, &Detection2DArray::from(f))?;
-                let raw = crate::ros2msg::gazegrammar_msgs::Detections::from(f);
+                let raw = gg::Detections::from(f);
                 self.write(topics::DETECTIONS_RAW, f.time_s, &raw)
             }
             Record::Observation(o) => {
@@ -253,7 +248,7 @@ impl<W: Write + Seek> McapRecorder<W> {
                 reading,
                 state,
             } => {
-                let mut message = crate::ros2msg::gazegrammar_msgs::GloveReading::from(reading);
+                let mut message = gg::GloveReading::from(reading);
                 message.header = crate::ros2msg::std_msgs::Header::at(time_s, frames::TOOL);
                 self.write(topics::GLOVE_READING, time_s, &message)?;
                 self.write(
@@ -276,7 +271,8 @@ impl<W: Write + Seek> McapRecorder<W> {
                 };
                 let message = econv::robot_state(d.time_s, &devices, &self.machine, d.state);
                 self.write(topics::ROBOT_STATE, d.time_s, &message)?;
-                let tool = TFMessage {
+                // The frames move once per tick: the tool, and the head at its latest pose.
+                let mut tf = TFMessage {
                     transforms: vec![transform(
                         d.time_s,
                         frames::BASE,
@@ -284,7 +280,11 @@ impl<W: Write + Seek> McapRecorder<W> {
                         &d.tool.to_nalgebra(),
                     )],
                 };
-                self.write(topics::TF, d.time_s, &tool)?;
+                if let Some((time_s, head)) = self.scene.head_pose() {
+                    tf.transforms
+                        .push(transform(time_s, frames::WORLD, frames::HEAD, &head));
+                }
+                self.write(topics::TF, d.time_s, &tf)?;
                 if d.time_s - self.last_markers_s >= MARKER_PERIOD_S - 1e-9 {
                     self.last_markers_s = d.time_s;
                     let markers = self.scene.markers(d.time_s, &d.tool);

@@ -5,7 +5,7 @@ use nalgebra::{Quaternion as NQuaternion, UnitQuaternion, Vector3 as NVector3};
 use super::super::builtin_interfaces::Time;
 use super::super::gazegrammar_msgs as gg;
 use super::super::geometry_msgs::{Point, PointStamped, Pose, PoseStamped, Quaternion};
-use super::super::sensor_msgs::Image;
+use super::super::sensor_msgs::{CameraInfo, Image};
 use super::super::std_msgs::Header;
 use super::super::vision_msgs::{
     BoundingBox2D, Detection2D, Detection2DArray, ObjectHypothesis, ObjectHypothesisWithPose,
@@ -15,6 +15,7 @@ use super::ConvertError;
 use super::frames;
 use crate::catalog::Objects;
 use crate::perception::Observation;
+use crate::perception::camera::{CameraModel, Distortion};
 use crate::perception::detections::{Detection, DetectionFrame};
 use crate::perception::eyetracker::GazeSample;
 use crate::perception::frames::{Base, Frame, Point3};
@@ -392,5 +393,33 @@ impl From<&gg::HeadPose> for PoseSample {
             orientation: NQuaternion::new(q.w, q.x, q.y, q.z),
             tracked: m.tracked,
         }
+    }
+}
+
+/// A camera's calibration at `time_s` in `frame`: the intrinsic matrix, no rectification, the
+/// projection of the unrectified image, and the distortion as ROS names it (`plumb_bob`,
+/// `equidistant`; RealSense's inverse Brown-Conrady keeps its librealsense name).
+pub fn camera_info(time_s: f64, frame: &str, camera: &CameraModel) -> CameraInfo {
+    let i = camera.intrinsics();
+    let (model, d) = match camera.distortion() {
+        Distortion::None => ("plumb_bob", vec![0.0; 5]),
+        Distortion::BrownConrady(c) => ("plumb_bob", c.to_vec()),
+        Distortion::InverseBrownConrady(c) => ("inverse_brown_conrady", c.to_vec()),
+        Distortion::KannalaBrandt4(c) => ("equidistant", c.to_vec()),
+    };
+    CameraInfo {
+        header: Header::at(time_s, frame),
+        height: i.height,
+        width: i.width,
+        distortion_model: model.to_string(),
+        d,
+        k: [i.fx, 0.0, i.ppx, 0.0, i.fy, i.ppy, 0.0, 0.0, 1.0],
+        r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        p: [
+            i.fx, 0.0, i.ppx, 0.0, 0.0, i.fy, i.ppy, 0.0, 0.0, 0.0, 1.0, 0.0,
+        ],
+        binning_x: 0,
+        binning_y: 0,
+        roi: Default::default(),
     }
 }
