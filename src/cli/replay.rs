@@ -109,9 +109,14 @@ fn print_human(r: &ReplayReport) {
         print_difference(d);
     } else if r.what_if {
         println!(
-            "what-if: {} decisions differ ({} events equal)",
-            r.differences.len(),
-            r.matched
+            "what-if: {} decisions differ ({} equal){}",
+            r.differing,
+            r.matched,
+            if r.differing as usize > r.differences.len() {
+                format!("; the first {} follow", r.differences.len())
+            } else {
+                String::new()
+            }
         );
         for d in &r.differences {
             println!("difference:");

@@ -115,8 +115,10 @@ pub struct ReplayReport {
     pub matched: u64,
     /// With the recorded grammar: the first divergence.
     pub divergence: Option<Difference>,
-    /// With another grammar: every decision that differs.
+    /// With another grammar: the decisions that differ (the first [`MAX_DIFFERENCES`]).
     pub differences: Vec<Difference>,
+    /// With another grammar: how many decisions differ.
+    pub differing: u64,
     /// The damage that ended the file early, if any (what came before was replayed).
     pub damage: Option<String>,
     /// The seconds of session replayed.
@@ -242,6 +244,9 @@ impl Sources {
         Ok((recorded_machine, replayed, catalog))
     }
 }
+
+/// A what-if keeps this many differences (memory stays bounded; `differing` counts them all).
+pub const MAX_DIFFERENCES: usize = 1000;
 
 /// Two event times are the same within this, nanoseconds (the recording keeps nanoseconds).
 const SAME_TIME_NS: i64 = 2;
@@ -517,7 +522,10 @@ impl Running {
             if !report.what_if {
                 return Some(difference);
             }
-            report.differences.push(difference);
+            report.differing += 1;
+            if report.differences.len() < MAX_DIFFERENCES {
+                report.differences.push(difference);
+            }
         }
         None
     }
