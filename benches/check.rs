@@ -1,43 +1,149 @@
-//! `check` on generated grammars of 10, 100, 1 000 and 10 000 transitions (the export
-//! helper's benchmark models, `generate::Options::bench`): compile + verify from the syntax
-//! tree, and the whole check from text (parse + compile + verify).
+//! `check` on generated grammars of 10, 100, 1 000 and 10 000 transitions (the benchmark
+//! models, `generate::Options::bench`), per size:
+//! - `parse`: grammar text to syntax tree;
+//! - `compile_verify`: syntax tree + catalogue to verdicts;
+//! - `check`: the whole `gazegrammar check` minus printing — read the grammar file, parse,
+//!   load `objects.yaml` and `actions/` from disk, compile, verify.
+//!
+//! Times are the benchmark thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`), so other work on a
+//! shared machine inflates them less than wall time would. Before measuring, the size of each
+//! model and of its explored state space is printed, for growth per explored edge.
 //!
 //! `cargo bench --bench check -- --warm-up-time 1 --measurement-time 3`
 
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
-use gazegrammar::grammar;
-use gazegrammar::machine::generate::{BENCH_SIZES, Options, generate};
-use gazegrammar::machine::{self, VerifyOptions};
+use gazegrammar::catalog::Catalog;
+use gazegrammar::grammar::{self, SourceFile};
+use gazegrammar::machine::generate::{BENCH_SIZES, Generated, Options, generate};
+use gazegrammar::machine::{self, Verification, VerifyOptions};
+
+/// The CPU time this thread has used.
+fn thread_cpu_time() -> Duration {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `t` is a valid, writable timespec; the clock id is a constant the OS defines.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
+    Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
+}
+
+/// The thread CPU time of `iters` runs of `f`.
+fn cpu_time<T>(iters: u64, mut f: impl FnMut() -> T) -> Duration {
+    let start = thread_cpu_time();
+    for _ in 0..iters {
+        std::hint::black_box(f());
+    }
+    thread_cpu_time() - start
+}
+
+/// A benchmark model written to disk, as `gazegrammar check` reads it.
+struct Model {
+    generated: Generated,
+    grammar: PathBuf,
+    objects: PathBuf,
+    actions: PathBuf,
+}
+
+impl Model {
+    fn new(size: usize) -> Model {
+        let generated = generate(&Options::bench(size));
+        let dir = std::env::temp_dir().join(format!("gazegrammar-bench-check-{size}"));
+        let files = std::iter::once(&generated.grammar)
+            .chain(std::iter::once(&generated.objects))
+            .chain(&generated.actions);
+        for file in files {
+            write_under(&dir, file);
+        }
+        let grammar_file = generated.grammar.path().strip_prefix("generated").ok();
+        Model {
+            grammar: dir.join(grammar_file.unwrap_or(generated.grammar.path())),
+            objects: dir.join("objects.yaml"),
+            actions: dir.join("actions"),
+            generated,
+        }
+    }
+
+    /// `gazegrammar check` without the printing.
+    fn check(&self) -> Verification {
+        let source = SourceFile::load(&self.grammar).expect("benchmark grammar reads");
+        let ast = grammar::parse(&source).expect("benchmark grammars parse");
+        let catalog = Catalog::load(&self.objects, &self.actions).expect("catalogue loads");
+        let m = machine::compile(&ast, &catalog).expect("benchmark grammars compile");
+        machine::verify(&m, &catalog, &VerifyOptions::default())
+    }
+}
+
+/// Writes `file` under `dir`, dropping the leading `generated/` of its path.
+fn write_under(dir: &Path, file: &SourceFile) {
+    let relative = file.path().strip_prefix("generated").unwrap_or(file.path());
+    let path = dir.join(relative);
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).expect("temporary directory is writable");
+    }
+    std::fs::write(path, file.text()).expect("temporary directory is writable");
+}
 
 fn check(c: &mut Criterion) {
-    let options = VerifyOptions::default();
+    let models: Vec<Model> = BENCH_SIZES.into_iter().map(Model::new).collect();
+    println!("model: transitions, states, bytes, stimuli; explored configurations, edges");
+    for model in &models {
+        let g = &model.generated;
+        let ast = grammar::parse(&g.grammar).expect("benchmark grammars parse");
+        let m = machine::compile(&ast, &g.catalog).expect("benchmark grammars compile");
+        let explored = model.check().explored;
+        println!(
+            "{}: {}, {}, {}, {}; {}, {}",
+            g.name,
+            m.transitions.len(),
+            m.states.len(),
+            g.grammar.text().len(),
+            m.stimuli(false).len(),
+            explored.configurations,
+            explored.edges
+        );
+    }
+
+    let mut parse = c.benchmark_group("parse");
+    parse.sample_size(10);
+    for model in &models {
+        let g = &model.generated;
+        parse.throughput(Throughput::Elements(g.transitions as u64));
+        parse.bench_function(BenchmarkId::from_parameter(g.transitions), |b| {
+            b.iter_custom(|iters| cpu_time(iters, || grammar::parse(&g.grammar).ok()))
+        });
+    }
+    parse.finish();
+
     let mut verify = c.benchmark_group("compile_verify");
     verify.sample_size(10);
-    for size in BENCH_SIZES {
-        let g = generate(&Options::bench(size));
+    for model in &models {
+        let g = &model.generated;
         let ast = grammar::parse(&g.grammar).expect("benchmark grammars parse");
         verify.throughput(Throughput::Elements(g.transitions as u64));
-        verify.bench_with_input(BenchmarkId::from_parameter(size), &ast, |b, ast| {
-            b.iter(|| {
-                let m = machine::compile(ast, &g.catalog).expect("benchmark grammars compile");
-                machine::verify(&m, &g.catalog, &options)
+        verify.bench_function(BenchmarkId::from_parameter(g.transitions), |b| {
+            b.iter_custom(|iters| {
+                cpu_time(iters, || {
+                    let m = machine::compile(&ast, &g.catalog).expect("benchmark grammars compile");
+                    machine::verify(&m, &g.catalog, &VerifyOptions::default())
+                })
             })
         });
     }
     verify.finish();
 
-    let mut whole = c.benchmark_group("parse_compile_verify");
+    let mut whole = c.benchmark_group("check");
     whole.sample_size(10);
-    for size in BENCH_SIZES {
-        let g = generate(&Options::bench(size));
-        whole.throughput(Throughput::Elements(g.transitions as u64));
-        whole.bench_with_input(BenchmarkId::from_parameter(size), &g.grammar, |b, text| {
-            b.iter(|| {
-                let ast = grammar::parse(text).expect("benchmark grammars parse");
-                let m = machine::compile(&ast, &g.catalog).expect("benchmark grammars compile");
-                machine::verify(&m, &g.catalog, &options)
-            })
+    for model in &models {
+        let transitions = model.generated.transitions;
+        whole.throughput(Throughput::Elements(transitions as u64));
+        whole.bench_function(BenchmarkId::from_parameter(transitions), |b| {
+            b.iter_custom(|iters| cpu_time(iters, || model.check()))
         });
     }
     whole.finish();

@@ -8,6 +8,7 @@
 pub mod ast;
 pub mod diagnostic;
 mod format;
+mod lexer;
 mod parser;
 mod print;
 pub mod render;

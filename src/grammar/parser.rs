@@ -1,8 +1,30 @@
-//! Grammar text to syntax tree: the pest grammar (`grammar.pest`) and the tree builder.
-
-use pest::Parser as _;
-use pest::iterators::Pair;
-use pest_derive::Parser;
+//! Grammar text to syntax tree: a recursive-descent parser over the tokens of `lexer`.
+//!
+//! The language (reference: README, "The grammar language") needs one token of lookahead:
+//!
+//! ```text
+//! file       = "grammar" NAME item* END
+//! item       = state | initial | kind | transition | ignore | property
+//! state      = "state" NAME "=" "grip" ("open" | "closed") "," "holds" ("nothing" | pattern)
+//! initial    = "initial" NAME
+//! kind       = "kind" NAME "=" pattern
+//! pattern    = "any" | literal+
+//! literal    = "!"? NAME
+//! transition = "on" event guard? "from" NAME ("," NAME)* "to" NAME ("do" call ("," call)*)?
+//! ignore     = "ignore" event guard? "from" NAME ("," NAME)*
+//! event      = "intent" "at" pattern ("," pattern)* | "grasp_lost" | "action_failed" | "entry"
+//! guard      = "when" gor
+//! gor        = gand ("or" gand)*
+//! gand       = gnot ("and" gnot)*
+//! gnot       = "not" gnot | "class" NAME | "(" gor ")"
+//! call       = NAME ("(" (arg ("," arg)*)? ")")?
+//! arg        = NAME "=" NUMBER | NAME
+//! property   = "property" ("never" NAME ("at" pattern)? ("unless" "holds" pattern)?
+//!                         | "always" "reaches" NAME)
+//! ```
+//!
+//! Everything the parser tried at the current token is remembered, so a syntax error says
+//! all that could have come there ("expected `,` or `to`").
 
 use super::ast::{
     ActionCall, Arg, Comment, EventKind, EventSpec, Grammar, Grip, Guard, GuardExpr, Holds, Ident,
@@ -10,15 +32,11 @@ use super::ast::{
     StateDecl, TransitionDecl,
 };
 use super::diagnostic::{Diagnostic, SYNTAX_ERROR};
+use super::lexer::{Keyword, Lexer, Token, TokenKind};
 use super::span::{SourceFile, Span};
-use super::syntax_error;
+use super::syntax_error::{self, Expected, ExpectedSet};
 
-/// The pest parser generated from `grammar.pest`.
-#[derive(Parser)]
-#[grammar = "grammar/grammar.pest"]
-pub(super) struct GrammarParser;
-
-/// Conditions with more nested `not`s and parentheses than this are refused (the builder and
+/// Conditions with more nested `not`s and parentheses than this are refused (the parser and
 /// the formatter recurse on them).
 const MAX_GUARD_DEPTH: usize = 64;
 
@@ -27,99 +45,117 @@ const MAX_GUARD_DEPTH: usize = 64;
 /// Every node carries the span of its text in `file`. A syntax error is a [`Diagnostic`]
 /// with code `E001` at the offending token, saying what was expected there.
 pub fn parse(file: &SourceFile) -> Result<Grammar, Diagnostic> {
-    let mut pairs = GrammarParser::parse(Rule::file, file.text())
-        .map_err(|error| syntax_error::diagnostic(file, &error))?;
-    let builder = Builder { file };
-    let root = pairs.next().ok_or_else(|| builder.malformed(0))?;
-    builder.grammar(root)
+    let mut lexer = Lexer::new(file.text());
+    let token = lexer.next_token();
+    Parser {
+        file,
+        lexer,
+        token,
+        last_end: 0,
+        expected: ExpectedSet::default(),
+    }
+    .grammar()
 }
 
-/// True for keyword and punctuation tokens, which carry no information beyond their place.
-fn is_token(rule: Rule) -> bool {
-    syntax_error::keyword_of(rule).is_some()
-        || matches!(
-            rule,
-            Rule::comma | Rule::eq | Rule::bang | Rule::lparen | Rule::rparen | Rule::EOI
-        )
-}
+/// A parse result; the error is the syntax error.
+type Parsed<T> = Result<T, Diagnostic>;
 
-/// Builds the syntax tree from pest's pairs, attaching spans in `file`.
-struct Builder<'f> {
+/// The parser's state: the current token and what has been tried at it.
+struct Parser<'f> {
     file: &'f SourceFile,
+    lexer: Lexer<'f>,
+    /// The current (next unconsumed) token.
+    token: Token,
+    /// The end of the last consumed token.
+    last_end: usize,
+    /// What was tried at the current token and did not match.
+    expected: ExpectedSet,
 }
 
-/// The meaningful children of a pair (tokens skipped), taken in order by rule.
-struct Children<'i> {
-    pairs: std::iter::Peekable<std::vec::IntoIter<Pair<'i, Rule>>>,
-    at: usize,
-}
+impl Parser<'_> {
+    /// Consumes the current token and returns it.
+    fn bump(&mut self) -> Token {
+        let token = self.token;
+        self.last_end = token.end;
+        self.token = self.lexer.next_token();
+        self.expected = ExpectedSet::default();
+        token
+    }
 
-impl<'i> Children<'i> {
-    fn of(pair: &Pair<'i, Rule>) -> Self {
-        let meaningful: Vec<_> = pair
-            .clone()
-            .into_inner()
-            .filter(|p| !is_token(p.as_rule()))
-            .collect();
-        Children {
-            pairs: meaningful.into_iter().peekable(),
-            at: pair.as_span().start(),
+    /// The syntax error at the current token, where `what` (and everything tried before at
+    /// this token) was expected.
+    fn error(&mut self, what: Expected) -> Diagnostic {
+        self.expected.insert(what);
+        syntax_error::diagnostic(self.file, self.token.start, self.expected)
+    }
+
+    /// Consumes the current token if it is `keyword`.
+    fn eat_keyword(&mut self, keyword: Keyword) -> Option<Token> {
+        if self.token.kind == TokenKind::Keyword(keyword) {
+            Some(self.bump())
+        } else {
+            self.expected.insert(Expected::Keyword(keyword));
+            None
         }
     }
 
-    /// The next child if it is a `rule`.
-    fn optional(&mut self, rule: Rule) -> Option<Pair<'i, Rule>> {
-        self.pairs.next_if(|p| p.as_rule() == rule)
+    /// Consumes `keyword`, which must come next.
+    fn keyword(&mut self, keyword: Keyword) -> Parsed<Token> {
+        match self.eat_keyword(keyword) {
+            Some(token) => Ok(token),
+            None => Err(self.error(Expected::Keyword(keyword))),
+        }
     }
 
-    /// The next child, which must be a `rule`.
-    fn required(
-        &mut self,
-        builder: &Builder<'_>,
-        rule: Rule,
-    ) -> Result<Pair<'i, Rule>, Diagnostic> {
-        self.optional(rule)
-            .ok_or_else(|| builder.malformed(self.at))
+    /// Consumes the current token if it is the punctuation `c` (expected as `what`).
+    fn eat_punct(&mut self, c: u8, what: Expected) -> bool {
+        if self.token.kind == TokenKind::Punct(c) {
+            self.bump();
+            true
+        } else {
+            self.expected.insert(what);
+            false
+        }
     }
 
-    /// All remaining children that are `rule`s.
-    fn all(&mut self, rule: Rule) -> Vec<Pair<'i, Rule>> {
-        std::iter::from_fn(|| self.optional(rule)).collect()
-    }
-}
-
-impl Builder<'_> {
-    /// The span of a pair without the whitespace and comments pest may include at its end.
-    fn span(&self, pair: &Pair<'_, Rule>) -> Span {
-        let outer = pair.as_span();
-        self.file
-            .span(outer.start(), outer.start() + code_len(outer.as_str()))
+    /// Consumes the punctuation `c` (expected as `what`), which must come next.
+    fn punct(&mut self, c: u8, what: Expected) -> Parsed<()> {
+        if self.eat_punct(c, what) {
+            Ok(())
+        } else {
+            Err(self.error(what))
+        }
     }
 
-    /// An error for a tree shape the pest grammar cannot produce (a bug, never bad input).
-    fn malformed(&self, at: usize) -> Diagnostic {
-        Diagnostic::error(
-            SYNTAX_ERROR,
-            self.file.span(at, at),
-            "internal error: the parser produced an unexpected syntax tree",
-        )
+    /// Consumes a name, which must come next (expected as `what`).
+    fn name(&mut self, what: Expected) -> Parsed<Ident> {
+        if self.token.kind == TokenKind::Name {
+            let token = self.bump();
+            Ok(self.ident(token))
+        } else {
+            Err(self.error(what))
+        }
     }
 
-    fn ident(&self, pair: &Pair<'_, Rule>) -> Ident {
+    fn ident(&self, token: Token) -> Ident {
         Ident {
-            name: pair.as_str().to_owned(),
-            span: self.span(pair),
+            name: self.file.text()[token.start..token.end].to_owned(),
+            span: self.file.span(token.start, token.end),
         }
     }
 
-    fn grammar(&self, root: Pair<'_, Rule>) -> Result<Grammar, Diagnostic> {
-        let mut children = Children::of(&root);
-        let name = self.ident(&children.required(self, Rule::grammar_name)?);
-        let items = children
-            .all(Rule::item)
-            .iter()
-            .map(|item| self.item(item))
-            .collect::<Result<_, _>>()?;
+    /// The span from `start` to the end of the last consumed token.
+    fn since(&self, start: usize) -> Span {
+        self.file.span(start, self.last_end)
+    }
+
+    fn grammar(mut self) -> Parsed<Grammar> {
+        self.keyword(Keyword::Grammar)?;
+        let name = self.name(Expected::GrammarName)?;
+        let mut items = Vec::new();
+        while self.token.kind != TokenKind::End {
+            items.push(self.item()?);
+        }
         Ok(Grammar {
             name,
             items,
@@ -128,287 +164,363 @@ impl Builder<'_> {
         })
     }
 
-    fn item(&self, item: &Pair<'_, Rule>) -> Result<Item, Diagnostic> {
-        let decl = item
-            .clone()
-            .into_inner()
-            .next()
-            .ok_or_else(|| self.malformed(item.as_span().start()))?;
-        let span = self.span(&decl);
-        let mut children = Children::of(&decl);
-        Ok(match decl.as_rule() {
-            Rule::state => Item::State(self.state(&mut children, span)?),
-            Rule::initial => Item::Initial(InitialDecl {
-                state: self.ident(&children.required(self, Rule::state_name)?),
-                span,
-            }),
-            Rule::kind => Item::Kind(KindDecl {
-                name: self.ident(&children.required(self, Rule::kind_name)?),
-                pattern: self.pattern(&children.required(self, Rule::pattern)?),
-                span,
-            }),
-            Rule::transition => Item::Transition(self.transition(&mut children, span)?),
-            Rule::ignore => Item::Ignore(IgnoreDecl {
-                event: self.event(&children.required(self, Rule::event)?)?,
-                guard: self.optional_guard(&mut children)?,
-                from: self.sources(&children.required(self, Rule::sources)?),
-                span,
-            }),
-            Rule::property => Item::Property(self.property(&mut children, span)?),
-            _ => return Err(self.malformed(span.start)),
+    fn item(&mut self) -> Parsed<Item> {
+        let TokenKind::Keyword(keyword) = self.token.kind else {
+            return Err(self.item_error());
+        };
+        let start = self.token.start;
+        Ok(match keyword {
+            Keyword::State => Item::State(self.state(start)?),
+            Keyword::Initial => {
+                self.bump();
+                let state = self.name(Expected::StateName)?;
+                Item::Initial(InitialDecl {
+                    state,
+                    span: self.since(start),
+                })
+            }
+            Keyword::Kind => {
+                self.bump();
+                let name = self.name(Expected::KindName)?;
+                self.punct(b'=', Expected::Eq)?;
+                let pattern = self.pattern(Expected::Pattern)?;
+                Item::Kind(KindDecl {
+                    name,
+                    pattern,
+                    span: self.since(start),
+                })
+            }
+            Keyword::On => Item::Transition(self.transition(start)?),
+            Keyword::Ignore => {
+                self.bump();
+                let event = self.event()?;
+                let guard = self.guard()?;
+                self.keyword(Keyword::From)?;
+                let from = self.sources()?;
+                Item::Ignore(IgnoreDecl {
+                    event,
+                    guard,
+                    from,
+                    span: self.since(start),
+                })
+            }
+            Keyword::Property => Item::Property(self.property(start)?),
+            _ => return Err(self.item_error()),
         })
     }
 
-    fn state(&self, children: &mut Children<'_>, span: Span) -> Result<StateDecl, Diagnostic> {
-        let name = self.ident(&children.required(self, Rule::state_name)?);
-        let grip = children.required(self, Rule::grip)?;
-        let grip_span = self.span(&grip);
-        let grip = match grip.into_inner().next().map(|p| p.as_rule()) {
-            Some(Rule::kw_open) => Grip::Open,
-            Some(Rule::kw_closed) => Grip::Closed,
-            _ => return Err(self.malformed(grip_span.start)),
+    /// At a token that starts no declaration: one, or the end of the file, was expected.
+    fn item_error(&mut self) -> Diagnostic {
+        self.expected.insert(Expected::Item);
+        self.error(Expected::End)
+    }
+
+    fn state(&mut self, start: usize) -> Parsed<StateDecl> {
+        self.bump();
+        let name = self.name(Expected::StateName)?;
+        self.punct(b'=', Expected::Eq)?;
+        self.keyword(Keyword::Grip)?;
+        let grip = match self.token.kind {
+            TokenKind::Keyword(Keyword::Open) => Grip::Open,
+            TokenKind::Keyword(Keyword::Closed) => Grip::Closed,
+            _ => return Err(self.error(Expected::Grip)),
         };
-        let holds = children.required(self, Rule::holds)?;
-        let holds = match Children::of(&holds).optional(Rule::pattern) {
-            Some(pattern) => Holds::Object(self.pattern(&pattern)),
-            None => Holds::Nothing(self.span(&holds)),
+        let grip_token = self.bump();
+        self.punct(b',', Expected::Comma)?;
+        self.keyword(Keyword::Holds)?;
+        let holds = if self.token.kind == TokenKind::Keyword(Keyword::Nothing) {
+            let nothing = self.bump();
+            Holds::Nothing(self.file.span(nothing.start, nothing.end))
+        } else {
+            Holds::Object(self.pattern(Expected::Holds)?)
         };
         Ok(StateDecl {
             name,
             grip,
-            grip_span,
+            grip_span: self.file.span(grip_token.start, grip_token.end),
             holds,
-            span,
+            span: self.since(start),
         })
     }
 
-    fn transition(
-        &self,
-        children: &mut Children<'_>,
-        span: Span,
-    ) -> Result<TransitionDecl, Diagnostic> {
-        let event = self.event(&children.required(self, Rule::event)?)?;
-        let guard = self.optional_guard(children)?;
-        let from = self.sources(&children.required(self, Rule::sources)?);
-        let to = self.ident(&children.required(self, Rule::state_name)?);
-        let actions = match children.optional(Rule::actions) {
-            Some(actions) => Children::of(&actions)
-                .all(Rule::call)
-                .iter()
-                .map(|call| self.call(call))
-                .collect::<Result<_, _>>()?,
-            None => Vec::new(),
-        };
+    /// A pattern; `what` is what was expected if none starts here.
+    fn pattern(&mut self, what: Expected) -> Parsed<Pattern> {
+        let start = self.token.start;
+        if self.token.kind == TokenKind::Keyword(Keyword::Any) {
+            self.bump();
+            return Ok(Pattern {
+                literals: Vec::new(),
+                span: self.since(start),
+            });
+        }
+        let mut literals = Vec::new();
+        loop {
+            let negated = self.token.kind == TokenKind::Punct(b'!');
+            if negated {
+                self.bump();
+            } else if self.token.kind != TokenKind::Name {
+                if literals.is_empty() {
+                    return Err(self.error(what));
+                }
+                self.expected.insert(Expected::Literal);
+                break;
+            }
+            let name = self.name(Expected::BitName)?;
+            literals.push(Literal { negated, name });
+        }
+        Ok(Pattern {
+            literals,
+            span: self.since(start),
+        })
+    }
+
+    fn transition(&mut self, start: usize) -> Parsed<TransitionDecl> {
+        self.bump();
+        let event = self.event()?;
+        let guard = self.guard()?;
+        self.keyword(Keyword::From)?;
+        let from = self.sources()?;
+        self.keyword(Keyword::To)?;
+        let to = self.name(Expected::StateName)?;
+        let mut actions = Vec::new();
+        if self.eat_keyword(Keyword::Do).is_some() {
+            actions.push(self.call()?);
+            while self.eat_punct(b',', Expected::Comma) {
+                actions.push(self.call()?);
+            }
+        }
         Ok(TransitionDecl {
             event,
             guard,
             from,
             to,
             actions,
-            span,
+            span: self.since(start),
         })
     }
 
-    fn sources(&self, sources: &Pair<'_, Rule>) -> Vec<Ident> {
-        Children::of(sources)
-            .all(Rule::state_name)
-            .iter()
-            .map(|p| self.ident(p))
-            .collect()
-    }
-
-    fn pattern(&self, pattern: &Pair<'_, Rule>) -> Pattern {
-        let literals = Children::of(pattern)
-            .all(Rule::literal)
-            .iter()
-            .filter_map(|literal| {
-                let negated = literal
-                    .clone()
-                    .into_inner()
-                    .any(|p| p.as_rule() == Rule::bang);
-                let name = Children::of(literal).optional(Rule::bit_name)?;
-                Some(Literal {
-                    negated,
-                    name: self.ident(&name),
-                })
-            })
-            .collect();
-        Pattern {
-            literals,
-            span: self.span(pattern),
+    /// `NAME ("," NAME)*`: the states after `from`.
+    fn sources(&mut self) -> Parsed<Vec<Ident>> {
+        let mut states = vec![self.name(Expected::StateName)?];
+        while self.eat_punct(b',', Expected::Comma) {
+            states.push(self.name(Expected::StateName)?);
         }
+        Ok(states)
     }
 
-    fn event(&self, event: &Pair<'_, Rule>) -> Result<EventSpec, Diagnostic> {
-        let span = self.span(event);
-        let inner = event
-            .clone()
-            .into_inner()
-            .next()
-            .ok_or_else(|| self.malformed(span.start))?;
-        let kind = match inner.as_rule() {
-            Rule::intent => EventKind::Intent {
-                at: Children::of(&inner)
-                    .all(Rule::pattern)
-                    .iter()
-                    .map(|p| self.pattern(p))
-                    .collect(),
-            },
-            Rule::kw_grasp_lost => EventKind::GraspLost,
-            Rule::kw_action_failed => EventKind::ActionFailed,
-            Rule::kw_entry => EventKind::Entry,
-            _ => return Err(self.malformed(span.start)),
+    fn event(&mut self) -> Parsed<EventSpec> {
+        let start = self.token.start;
+        let kind = match self.token.kind {
+            TokenKind::Keyword(Keyword::Intent) => {
+                self.bump();
+                self.keyword(Keyword::At)?;
+                let mut at = vec![self.pattern(Expected::Pattern)?];
+                while self.eat_punct(b',', Expected::Comma) {
+                    at.push(self.pattern(Expected::Pattern)?);
+                }
+                EventKind::Intent { at }
+            }
+            TokenKind::Keyword(Keyword::GraspLost) => {
+                self.bump();
+                EventKind::GraspLost
+            }
+            TokenKind::Keyword(Keyword::ActionFailed) => {
+                self.bump();
+                EventKind::ActionFailed
+            }
+            TokenKind::Keyword(Keyword::Entry) => {
+                self.bump();
+                EventKind::Entry
+            }
+            _ => return Err(self.error(Expected::Event)),
         };
-        Ok(EventSpec { kind, span })
+        Ok(EventSpec {
+            kind,
+            span: self.since(start),
+        })
     }
 
-    fn optional_guard(&self, children: &mut Children<'_>) -> Result<Option<Guard>, Diagnostic> {
-        let Some(guard) = children.optional(Rule::guard) else {
+    /// `("when" gor)?`.
+    fn guard(&mut self) -> Parsed<Option<Guard>> {
+        let Some(when) = self.eat_keyword(Keyword::When) else {
             return Ok(None);
         };
-        let span = self.span(&guard);
-        let gor = Children::of(&guard).required(self, Rule::gor)?;
+        let expr = self.gor(0)?;
         Ok(Some(Guard {
-            expr: self.guard_expr(&gor, 0)?,
-            span,
+            expr,
+            span: self.since(when.start),
         }))
     }
 
-    /// A `gor`, `gand` or `gnot` pair as an expression; one-element `or`/`and` collapse.
-    /// `depth` counts the `not`s and parentheses around it.
-    fn guard_expr(&self, pair: &Pair<'_, Rule>, depth: usize) -> Result<GuardExpr, Diagnostic> {
+    /// `gand ("or" gand)*`; `depth` counts the `not`s and parentheses around it. One part
+    /// alone is that part.
+    fn gor(&mut self, depth: usize) -> Parsed<GuardExpr> {
         if depth > MAX_GUARD_DEPTH {
-            return Err(Diagnostic::error(
-                SYNTAX_ERROR,
-                self.span(pair),
-                format!("condition nested more than {MAX_GUARD_DEPTH} levels deep"),
-            )
-            .with_help("split the condition or remove redundant `not` and parentheses"));
+            return Err(self.too_deep(true));
         }
-        let mut children = Children::of(pair);
-        match pair.as_rule() {
-            Rule::gor | Rule::gand => {
-                let part = if pair.as_rule() == Rule::gor {
-                    Rule::gand
-                } else {
-                    Rule::gnot
-                };
-                let mut parts = children
-                    .all(part)
-                    .iter()
-                    .map(|p| self.guard_expr(p, depth))
-                    .collect::<Result<Vec<_>, _>>()?;
-                match (parts.len(), pair.as_rule()) {
-                    (1, _) => parts
-                        .pop()
-                        .ok_or_else(|| self.malformed(pair.as_span().start())),
-                    (_, Rule::gor) => Ok(GuardExpr::Any(parts)),
-                    _ => Ok(GuardExpr::All(parts)),
-                }
+        let mut parts = vec![self.gand(depth)?];
+        while self.eat_keyword(Keyword::Or).is_some() {
+            parts.push(self.gand(depth)?);
+        }
+        Ok(match parts.len() {
+            1 => parts.remove(0),
+            _ => GuardExpr::Any(parts),
+        })
+    }
+
+    /// `gnot ("and" gnot)*`. One part alone is that part.
+    fn gand(&mut self, depth: usize) -> Parsed<GuardExpr> {
+        let mut parts = vec![self.gnot(depth)?];
+        while self.eat_keyword(Keyword::And).is_some() {
+            parts.push(self.gnot(depth)?);
+        }
+        Ok(match parts.len() {
+            1 => parts.remove(0),
+            _ => GuardExpr::All(parts),
+        })
+    }
+
+    /// `"not" gnot | "class" NAME | "(" gor ")"`.
+    fn gnot(&mut self, depth: usize) -> Parsed<GuardExpr> {
+        if depth > MAX_GUARD_DEPTH {
+            return Err(self.too_deep(false));
+        }
+        match self.token.kind {
+            TokenKind::Keyword(Keyword::Not) => {
+                self.bump();
+                Ok(GuardExpr::Not(Box::new(self.gnot(depth + 1)?)))
             }
-            Rule::gnot => {
-                if let Some(class) = children.optional(Rule::class_name) {
-                    Ok(GuardExpr::Class(self.ident(&class)))
-                } else if let Some(inner) = children.optional(Rule::gnot) {
-                    Ok(GuardExpr::Not(Box::new(
-                        self.guard_expr(&inner, depth + 1)?,
-                    )))
-                } else {
-                    self.guard_expr(&children.required(self, Rule::gor)?, depth + 1)
-                }
+            TokenKind::Keyword(Keyword::Class) => {
+                self.bump();
+                Ok(GuardExpr::Class(self.name(Expected::ClassName)?))
             }
-            _ => Err(self.malformed(pair.as_span().start())),
+            TokenKind::Punct(b'(') => {
+                self.bump();
+                let inner = self.gor(depth + 1)?;
+                self.punct(b')', Expected::RParen)?;
+                Ok(inner)
+            }
+            _ => Err(self.error(Expected::Condition)),
         }
     }
 
-    fn call(&self, call: &Pair<'_, Rule>) -> Result<ActionCall, Diagnostic> {
-        let mut children = Children::of(call);
-        let name = self.ident(&children.required(self, Rule::action_name)?);
-        let args = children
-            .all(Rule::arg)
-            .iter()
-            .map(|arg| self.arg(arg))
-            .collect::<Result<_, _>>()?;
+    /// The error for a condition nested too deeply, spanning the condition that starts at
+    /// the current token: a whole `or` (`whole`) or one `not`/`class`/`( ... )` part. The
+    /// extent is found by a flat scan of the tokens, without recursing further.
+    fn too_deep(&self, whole: bool) -> Diagnostic {
+        let mut lexer = self.lexer.clone();
+        let mut token = self.token;
+        let mut end = token.start;
+        let mut open = 0usize;
+        loop {
+            match token.kind {
+                TokenKind::Keyword(Keyword::Not | Keyword::Class | Keyword::And | Keyword::Or)
+                | TokenKind::Name => {}
+                TokenKind::Punct(b'(') => open += 1,
+                TokenKind::Punct(b')') if open > 0 => open -= 1,
+                _ => break,
+            }
+            end = token.end;
+            let part_done = matches!(token.kind, TokenKind::Name | TokenKind::Punct(b')'));
+            if !whole && open == 0 && part_done {
+                break;
+            }
+            token = lexer.next_token();
+        }
+        Diagnostic::error(
+            SYNTAX_ERROR,
+            self.file.span(self.token.start, end),
+            format!("condition nested more than {MAX_GUARD_DEPTH} levels deep"),
+        )
+        .with_help("split the condition or remove redundant `not` and parentheses")
+    }
+
+    fn call(&mut self) -> Parsed<ActionCall> {
+        let start = self.token.start;
+        let name = self.name(Expected::ActionName)?;
+        let mut args = Vec::new();
+        if self.eat_punct(b'(', Expected::LParen) {
+            if self.token.kind == TokenKind::Name {
+                args.push(self.arg()?);
+                while self.eat_punct(b',', Expected::Comma) {
+                    args.push(self.arg()?);
+                }
+            } else {
+                self.expected.insert(Expected::Arg);
+            }
+            self.punct(b')', Expected::RParen)?;
+        }
         Ok(ActionCall {
             name,
             args,
-            span: self.span(call),
+            span: self.since(start),
         })
     }
 
-    fn arg(&self, arg: &Pair<'_, Rule>) -> Result<Arg, Diagnostic> {
-        let mut children = Children::of(arg);
-        if let Some(value) = children.optional(Rule::value_name) {
-            return Ok(Arg::Value(self.ident(&value)));
+    /// `NAME "=" NUMBER` (a parameter) or `NAME` (a value).
+    fn arg(&mut self) -> Parsed<Arg> {
+        let name = self.name(Expected::Arg)?;
+        if !self.eat_punct(b'=', Expected::Eq) {
+            return Ok(Arg::Value(name));
         }
-        let name = self.ident(&children.required(self, Rule::param_name)?);
-        let number = children.required(self, Rule::number)?;
-        let value_span = self.span(&number);
-        let value = number
-            .as_str()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| {
-                Diagnostic::error(
-                    SYNTAX_ERROR,
-                    value_span.clone(),
-                    format!("number `{}` is out of range", number.as_str()),
-                )
-                .with_primary_label("not a finite number")
-                .with_help("parameters are plain numbers in the parameter's unit, e.g. `3.5`")
-            })?;
-        Ok(Arg::Param {
-            name,
-            value,
-            value_span,
-        })
+        if self.token.kind != TokenKind::Number {
+            return Err(self.error(Expected::Number));
+        }
+        let number = self.bump();
+        let value_span = self.file.span(number.start, number.end);
+        let text = value_span.text();
+        match text.parse::<f64>() {
+            Ok(value) if value.is_finite() => Ok(Arg::Param {
+                name,
+                value,
+                value_span,
+            }),
+            _ => Err(Diagnostic::error(
+                SYNTAX_ERROR,
+                value_span.clone(),
+                format!("number `{text}` is out of range"),
+            )
+            .with_primary_label("not a finite number")
+            .with_help("parameters are plain numbers in the parameter's unit, e.g. `3.5`")),
+        }
     }
 
-    fn property(
-        &self,
-        children: &mut Children<'_>,
-        span: Span,
-    ) -> Result<PropertyDecl, Diagnostic> {
-        let kind = if let Some(never) = children.optional(Rule::never) {
-            let mut parts = Children::of(&never);
-            let action = self.ident(&parts.required(self, Rule::action_name)?);
-            let at = parts.optional(Rule::never_at);
-            let unless = parts.optional(Rule::unless_holds);
-            let inner_pattern = |clause: Option<Pair<'_, Rule>>| {
-                clause
-                    .map(|c| {
-                        Children::of(&c)
-                            .required(self, Rule::pattern)
-                            .map(|p| self.pattern(&p))
-                    })
-                    .transpose()
-            };
-            PropertyKind::Never {
-                action,
-                at: inner_pattern(at)?,
-                unless_holds: inner_pattern(unless)?,
+    fn property(&mut self, start: usize) -> Parsed<PropertyDecl> {
+        self.bump();
+        let kind = match self.token.kind {
+            TokenKind::Keyword(Keyword::Never) => {
+                self.bump();
+                let action = self.name(Expected::ActionName)?;
+                let at = match self.eat_keyword(Keyword::At) {
+                    Some(_) => Some(self.pattern(Expected::Pattern)?),
+                    None => None,
+                };
+                let unless_holds = match self.eat_keyword(Keyword::Unless) {
+                    Some(_) => {
+                        self.keyword(Keyword::Holds)?;
+                        Some(self.pattern(Expected::Pattern)?)
+                    }
+                    None => None,
+                };
+                PropertyKind::Never {
+                    action,
+                    at,
+                    unless_holds,
+                }
             }
-        } else {
-            let always = children.required(self, Rule::always)?;
-            PropertyKind::AlwaysReaches {
-                state: self.ident(&Children::of(&always).required(self, Rule::state_name)?),
+            TokenKind::Keyword(Keyword::Always) => {
+                self.bump();
+                self.keyword(Keyword::Reaches)?;
+                PropertyKind::AlwaysReaches {
+                    state: self.name(Expected::StateName)?,
+                }
             }
+            _ => return Err(self.error(Expected::PropertyForm)),
         };
-        Ok(PropertyDecl { kind, span })
-    }
-}
-
-/// The length of `text` without trailing whitespace and comments. The language has no string
-/// literals, so a `#` always starts a comment that runs to the end of its line.
-fn code_len(text: &str) -> usize {
-    let mut code = text.trim_end();
-    loop {
-        let line_start = code.rfind('\n').map_or(0, |i| i + 1);
-        match code[line_start..].find('#') {
-            Some(hash) => code = code[..line_start + hash].trim_end(),
-            None => return code.len(),
-        }
+        Ok(PropertyDecl {
+            kind,
+            span: self.since(start),
+        })
     }
 }
 

@@ -1,121 +1,180 @@
-//! pest's parse errors as `E001` diagnostics in a grammar author's words.
-
-use pest::error::{Error, ErrorVariant, InputLocation};
+//! Syntax errors as `E001` diagnostics in a grammar author's words: what the parser expected
+//! at the offending token, what it found, and a hint for the common mistakes.
 
 use super::diagnostic::{Diagnostic, SYNTAX_ERROR, did_you_mean};
-use super::parser::Rule;
+use super::lexer::Keyword;
 use super::span::{SourceFile, Span};
 
-/// The language's keywords and the rules that match them.
-const KEYWORDS: &[(Rule, &str)] = &[
-    (Rule::kw_grammar, "grammar"),
-    (Rule::kw_state, "state"),
-    (Rule::kw_initial, "initial"),
-    (Rule::kw_kind, "kind"),
-    (Rule::kw_on, "on"),
-    (Rule::kw_ignore, "ignore"),
-    (Rule::kw_from, "from"),
-    (Rule::kw_to, "to"),
-    (Rule::kw_do, "do"),
-    (Rule::kw_when, "when"),
-    (Rule::kw_property, "property"),
-    (Rule::kw_never, "never"),
-    (Rule::kw_always, "always"),
-    (Rule::kw_reaches, "reaches"),
-    (Rule::kw_unless, "unless"),
-    (Rule::kw_holds, "holds"),
-    (Rule::kw_at, "at"),
-    (Rule::kw_intent, "intent"),
-    (Rule::kw_grasp_lost, "grasp_lost"),
-    (Rule::kw_action_failed, "action_failed"),
-    (Rule::kw_entry, "entry"),
-    (Rule::kw_grip, "grip"),
-    (Rule::kw_open, "open"),
-    (Rule::kw_closed, "closed"),
-    (Rule::kw_nothing, "nothing"),
-    (Rule::kw_any, "any"),
-    (Rule::kw_not, "not"),
-    (Rule::kw_and, "and"),
-    (Rule::kw_or, "or"),
-    (Rule::kw_class, "class"),
+/// Something the parser can expect at a token. The order of the variants is the order in
+/// which a message lists things of the same rank (see [`rank`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Expected {
+    /// A declaration: `state`, `initial`, `kind`, `on`, `ignore` or `property`.
+    Item,
+    /// `open` or `closed`.
+    Grip,
+    /// `nothing` or a pattern.
+    Holds,
+    /// A pattern.
+    Pattern,
+    /// Another literal of a pattern.
+    Literal,
+    /// An event.
+    Event,
+    /// A condition: `class NAME`, `not ...` or `( ... )`.
+    Condition,
+    /// An action's argument.
+    Arg,
+    /// `never` or `always`.
+    PropertyForm,
+    /// The grammar's name.
+    GrammarName,
+    /// A state name.
+    StateName,
+    /// A kind name.
+    KindName,
+    /// An affordance bit (or kind) name.
+    BitName,
+    /// An object class name.
+    ClassName,
+    /// An action name.
+    ActionName,
+    /// A number.
+    Number,
+    /// `,`.
+    Comma,
+    /// `=`.
+    Eq,
+    /// `(`.
+    LParen,
+    /// `)`.
+    RParen,
+    /// A keyword.
+    Keyword(Keyword),
+    /// The end of the file.
+    End,
+}
+
+/// The fixed variants of [`Expected`] before the keywords, in order.
+const BEFORE_KEYWORDS: [Expected; 20] = [
+    Expected::Item,
+    Expected::Grip,
+    Expected::Holds,
+    Expected::Pattern,
+    Expected::Literal,
+    Expected::Event,
+    Expected::Condition,
+    Expected::Arg,
+    Expected::PropertyForm,
+    Expected::GrammarName,
+    Expected::StateName,
+    Expected::KindName,
+    Expected::BitName,
+    Expected::ClassName,
+    Expected::ActionName,
+    Expected::Number,
+    Expected::Comma,
+    Expected::Eq,
+    Expected::LParen,
+    Expected::RParen,
 ];
 
-/// The keyword a rule matches, if it is a keyword rule.
-pub fn keyword_of(rule: Rule) -> Option<&'static str> {
-    KEYWORDS
-        .iter()
-        .find(|(r, _)| *r == rule)
-        .map(|(_, word)| *word)
+impl Expected {
+    /// The position of the variant in the order of [`Expected`].
+    fn index(self) -> u32 {
+        let keywords = BEFORE_KEYWORDS.len() as u32;
+        match self {
+            Expected::Keyword(k) => {
+                keywords + Keyword::ALL.iter().position(|&w| w == k).unwrap_or(0) as u32
+            }
+            Expected::End => keywords + Keyword::ALL.len() as u32,
+            other => BEFORE_KEYWORDS
+                .iter()
+                .position(|&e| e == other)
+                .unwrap_or(0) as u32,
+        }
+    }
+
+    /// The variant at `index` (the inverse of [`Expected::index`]).
+    fn at(index: u32) -> Option<Expected> {
+        let index = index as usize;
+        let keywords = BEFORE_KEYWORDS.len();
+        if let Some(&e) = BEFORE_KEYWORDS.get(index) {
+            Some(e)
+        } else if let Some(&k) = Keyword::ALL.get(index - keywords) {
+            Some(Expected::Keyword(k))
+        } else {
+            (index == keywords + Keyword::ALL.len()).then_some(Expected::End)
+        }
+    }
+}
+
+/// A set of [`Expected`], iterated in the order of the variants.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(super) struct ExpectedSet(u64);
+
+impl ExpectedSet {
+    /// Adds `e`.
+    pub(super) fn insert(&mut self, e: Expected) {
+        self.0 |= 1 << e.index();
+    }
+
+    /// The members, in order.
+    fn iter(self) -> impl Iterator<Item = Expected> {
+        (0..u64::BITS)
+            .filter(move |i| self.0 & (1 << i) != 0)
+            .filter_map(Expected::at)
+    }
 }
 
 /// True if `word` is a keyword of the language (and so cannot be a name).
 pub fn is_keyword(word: &str) -> bool {
-    KEYWORDS.iter().any(|(_, w)| *w == word)
+    Keyword::of(word).is_some()
 }
 
-/// What a rule stands for, in the words of the error message.
-fn phrase(rule: Rule) -> String {
-    if let Some(word) = keyword_of(rule) {
-        return format!("`{word}`");
-    }
-    let text = match rule {
-        Rule::grammar_name => "the grammar's name",
-        Rule::item => "a declaration (`state`, `initial`, `kind`, `on`, `ignore` or `property`)",
-        Rule::state_name | Rule::sources => "a state name",
-        Rule::kind_name => "a kind name",
-        Rule::bit_name | Rule::literal => "an affordance bit or kind name",
-        Rule::class_name => "an object class name",
-        Rule::action_name | Rule::call => "an action",
-        Rule::arg | Rule::param_name | Rule::value_name => {
-            "an argument (a value such as `gaze`, or `name = number`)"
+/// What an expected thing is, in the words of the error message.
+fn phrase(e: Expected) -> String {
+    let text = match e {
+        Expected::Keyword(k) => return format!("`{}`", k.word()),
+        Expected::GrammarName => "the grammar's name",
+        Expected::Item => {
+            "a declaration (`state`, `initial`, `kind`, `on`, `ignore` or `property`)"
         }
-        Rule::number => "a number",
-        Rule::comma => "`,`",
-        Rule::eq => "`=`",
-        Rule::bang => "`!`",
-        Rule::lparen => "`(`",
-        Rule::rparen => "`)`",
-        Rule::grip => "`open` or `closed`",
-        Rule::holds => "`nothing` or a pattern",
-        Rule::pattern => "a pattern (a kind name, affordance bits such as `G !P`, or `any`)",
-        Rule::event | Rule::intent => {
-            "an event (`intent at ...`, `grasp_lost`, `action_failed` or `entry`)"
-        }
-        Rule::guard => "`when`",
-        Rule::gor | Rule::gand | Rule::gnot => "a condition (`class NAME`, `not ...` or `( ... )`)",
-        Rule::actions => "`do`",
-        Rule::property | Rule::never | Rule::always => "`never` or `always`",
-        Rule::never_at => "`at`",
-        Rule::unless_holds => "`unless`",
-        Rule::EOI => "the end of the file",
-        Rule::state => "`state`",
-        Rule::initial => "`initial`",
-        Rule::kind => "`kind`",
-        Rule::transition => "`on`",
-        Rule::ignore => "`ignore`",
-        Rule::file => "`grammar`",
-        _ => "another token",
+        Expected::StateName => "a state name",
+        Expected::KindName => "a kind name",
+        Expected::BitName | Expected::Literal => "an affordance bit or kind name",
+        Expected::ClassName => "an object class name",
+        Expected::ActionName => "an action",
+        Expected::Arg => "an argument (a value such as `gaze`, or `name = number`)",
+        Expected::Number => "a number",
+        Expected::Comma => "`,`",
+        Expected::Eq => "`=`",
+        Expected::LParen => "`(`",
+        Expected::RParen => "`)`",
+        Expected::Grip => "`open` or `closed`",
+        Expected::Holds => "`nothing` or a pattern",
+        Expected::Pattern => "a pattern (a kind name, affordance bits such as `G !P`, or `any`)",
+        Expected::Event => "an event (`intent at ...`, `grasp_lost`, `action_failed` or `entry`)",
+        Expected::Condition => "a condition (`class NAME`, `not ...` or `( ... )`)",
+        Expected::PropertyForm => "`never` or `always`",
+        Expected::End => "the end of the file",
     };
     text.to_owned()
 }
 
-/// True for rules that stand for a name chosen by the author.
-fn is_name(rule: Rule) -> bool {
+/// True for things that stand for a name chosen by the author.
+fn is_name(e: Expected) -> bool {
     matches!(
-        rule,
-        Rule::grammar_name
-            | Rule::state_name
-            | Rule::sources
-            | Rule::kind_name
-            | Rule::bit_name
-            | Rule::literal
-            | Rule::class_name
-            | Rule::action_name
-            | Rule::call
-            | Rule::arg
-            | Rule::param_name
-            | Rule::value_name
-            | Rule::pattern
+        e,
+        Expected::GrammarName
+            | Expected::StateName
+            | Expected::KindName
+            | Expected::BitName
+            | Expected::Literal
+            | Expected::ClassName
+            | Expected::ActionName
+            | Expected::Arg
+            | Expected::Pattern
     )
 }
 
@@ -147,12 +206,9 @@ fn token_at(text: &str, at: usize) -> usize {
     at + len
 }
 
-/// Converts a pest error on `file` into an `E001` diagnostic at the offending token.
-pub fn diagnostic(file: &SourceFile, error: &Error<Rule>) -> Diagnostic {
-    let at = match error.location {
-        InputLocation::Pos(at) => at,
-        InputLocation::Span((start, _)) => start,
-    };
+/// An `E001` diagnostic for a syntax error at byte `at` of `file`: what was `expected` there
+/// and what was found instead.
+pub(super) fn diagnostic(file: &SourceFile, at: usize, expected: ExpectedSet) -> Diagnostic {
     let text = file.text();
     // At the end of the file, point just past the last code rather than at an empty line.
     let span = if at >= text.len() {
@@ -161,29 +217,23 @@ pub fn diagnostic(file: &SourceFile, error: &Error<Rule>) -> Diagnostic {
     } else {
         file.span(at, token_at(text, at))
     };
-    match &error.variant {
-        ErrorVariant::ParsingError { positives, .. } => expected(span, positives),
-        // pest's only custom error: its guard against running out of stack.
-        ErrorVariant::CustomError { .. } => {
-            Diagnostic::error(SYNTAX_ERROR, span, "the file nests too deeply to be read")
-                .with_help("remove redundant parentheses and `not`s")
-        }
-    }
+    let positives: Vec<Expected> = expected.iter().collect();
+    self::expected(span, &positives)
 }
 
 /// Where a phrase goes in the list of what was expected: names first, the end of file last.
-fn rank(rule: Rule) -> u8 {
-    match rule {
-        _ if is_name(rule) || rule == Rule::number => 0,
-        Rule::comma | Rule::eq | Rule::bang | Rule::lparen | Rule::rparen => 1,
-        Rule::item => 3,
-        Rule::EOI => 4,
+fn rank(e: Expected) -> u8 {
+    match e {
+        _ if is_name(e) || e == Expected::Number => 0,
+        Expected::Comma | Expected::Eq | Expected::LParen | Expected::RParen => 1,
+        Expected::Item => 3,
+        Expected::End => 4,
         _ => 2,
     }
 }
 
 /// "expected X, found Y", with help for the common mistakes.
-fn expected(span: Span, positives: &[Rule]) -> Diagnostic {
+fn expected(span: Span, positives: &[Expected]) -> Diagnostic {
     let mut rules = positives.to_vec();
     rules.sort_by_key(|r| rank(*r));
     let mut phrases: Vec<String> = Vec::new();
@@ -216,7 +266,7 @@ fn expected(span: Span, positives: &[Rule]) -> Diagnostic {
 }
 
 /// The most useful hint for a syntax error at `span` (holding `token`), if any.
-fn help(span: &Span, token: &str, positives: &[Rule]) -> Option<String> {
+fn help(span: &Span, token: &str, positives: &[Expected]) -> Option<String> {
     let before = words_before(span);
     let text = span.file.text();
     if token == "any" && text[..span.start].trim_end().ends_with('!') {
@@ -235,7 +285,7 @@ fn help(span: &Span, token: &str, positives: &[Rule]) -> Option<String> {
     if token == ";" {
         return Some("declarations need no `;`: each one starts with its keyword".to_owned());
     }
-    if positives.contains(&Rule::kw_grammar) {
+    if positives.contains(&Expected::Keyword(Keyword::Grammar)) {
         return Some("a grammar file starts with `grammar NAME`".to_owned());
     }
     if token.chars().next().is_some_and(|c| !c.is_ascii()) {
@@ -258,11 +308,11 @@ fn help(span: &Span, token: &str, positives: &[Rule]) -> Option<String> {
             ));
         }
     }
-    if positives.contains(&Rule::number) {
+    if positives.contains(&Expected::Number) {
         return Some("a number looks like `3`, `-0.5` or `1.5e-3`".to_owned());
     }
-    if positives.contains(&Rule::rparen) {
-        return Some(if positives.contains(&Rule::comma) {
+    if positives.contains(&Expected::RParen) {
+        return Some(if positives.contains(&Expected::Comma) {
             "an argument list ends with `)`".to_owned()
         } else {
             "every `(` needs a matching `)`".to_owned()
@@ -313,30 +363,30 @@ fn words_before(span: &Span) -> Vec<Word<'_>> {
 }
 
 /// `did you mean `to`?` when the token is a misspelling of an expected keyword.
-fn close_keyword(token: &str, positives: &[Rule]) -> Option<String> {
+fn close_keyword(token: &str, positives: &[Expected]) -> Option<String> {
     if token.is_empty() || is_keyword(token) {
         return None;
     }
-    let mut candidates: Vec<&str> = positives.iter().filter_map(|r| keyword_of(*r)).collect();
-    if positives.contains(&Rule::grip) {
+    let mut candidates: Vec<&str> = positives
+        .iter()
+        .filter_map(|e| match e {
+            Expected::Keyword(k) => Some(k.word()),
+            _ => None,
+        })
+        .collect();
+    if positives.contains(&Expected::Grip) {
         candidates.extend(["open", "closed"]);
     }
-    if positives.contains(&Rule::holds) {
+    if positives.contains(&Expected::Holds) {
         candidates.push("nothing");
     }
-    if positives.contains(&Rule::item) {
+    if positives.contains(&Expected::Item) {
         candidates.extend(["state", "initial", "kind", "on", "ignore", "property"]);
     }
-    if positives
-        .iter()
-        .any(|r| matches!(r, Rule::event | Rule::intent))
-    {
+    if positives.contains(&Expected::Event) {
         candidates.extend(["intent", "grasp_lost", "action_failed", "entry"]);
     }
-    if positives
-        .iter()
-        .any(|r| matches!(r, Rule::property | Rule::never | Rule::always))
-    {
+    if positives.contains(&Expected::PropertyForm) {
         candidates.extend(["never", "always"]);
     }
     did_you_mean(token, candidates)

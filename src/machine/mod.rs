@@ -11,4 +11,4 @@ pub mod verify;
 
 pub use compile::compile;
 pub use model::*;
-pub use verify::{PropertyVerdict, Verification, VerifyOptions, verify};
+pub use verify::{Explored, PropertyVerdict, Verification, VerifyOptions, verify};

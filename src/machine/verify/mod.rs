@@ -61,6 +61,17 @@ pub struct Verification {
     pub diagnostics: Vec<Diagnostic>,
     /// One verdict per declared property, in declaration order.
     pub properties: Vec<PropertyVerdict>,
+    /// How much behaviour the checks explored.
+    pub explored: Explored,
+}
+
+/// The size of the explored state space: what the verifier's time grows with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Explored {
+    /// Reachable concrete configurations (state, held bits).
+    pub configurations: usize,
+    /// Steps between them (one per configuration and stimulus that fires a transition).
+    pub edges: usize,
 }
 
 impl Verification {
@@ -100,6 +111,10 @@ pub fn verify(machine: &Machine, catalog: &Catalog, options: &VerifyOptions) -> 
     Verification {
         diagnostics,
         properties,
+        explored: Explored {
+            configurations: space.configs.len(),
+            edges: space.edges.len(),
+        },
     }
 }
 
