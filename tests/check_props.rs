@@ -3,6 +3,8 @@
 //! replaced by other names; every diagnostic they return has a machine-layer code and a span
 //! inside the grammar file.
 
+mod common;
+
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -11,6 +13,8 @@ use proptest::prelude::*;
 use gazegrammar::catalog::Catalog;
 use gazegrammar::grammar::{self, Diagnostic, SourceFile};
 use gazegrammar::machine::{self, VerifyOptions, codes};
+
+use common::tokens::{soup, token};
 
 fn catalog() -> &'static Catalog {
     static CATALOG: OnceLock<Catalog> = OnceLock::new();
@@ -31,72 +35,6 @@ fn valid_grammars() -> &'static [String] {
             .collect()
     })
 }
-
-/// Words a mutation may put anywhere: every keyword, names of each namespace, numbers.
-const WORDS: &[&str] = &[
-    "grammar",
-    "state",
-    "initial",
-    "kind",
-    "on",
-    "ignore",
-    "from",
-    "to",
-    "do",
-    "when",
-    "property",
-    "never",
-    "always",
-    "reaches",
-    "unless",
-    "holds",
-    "at",
-    "intent",
-    "grasp_lost",
-    "action_failed",
-    "entry",
-    "grip",
-    "open",
-    "closed",
-    "nothing",
-    "any",
-    "not",
-    "and",
-    "or",
-    "class",
-    "idle",
-    "empty",
-    "solid",
-    "vessel",
-    "cup",
-    "fruit",
-    "container",
-    "surface",
-    "G",
-    "P",
-    "!G",
-    "!P",
-    "bowl",
-    "table",
-    "apple",
-    "reach(gaze)",
-    "grasp",
-    "pour",
-    "drop",
-    "release",
-    "pour(hold_s = 99)",
-    "reach",
-    "gaze",
-    ",",
-    "=",
-    "(",
-    ")",
-    "!",
-    "-1.5e3",
-    "0",
-    "zz",
-    "#",
-];
 
 /// Parses, compiles and verifies `text` in both domains; checks every diagnostic.
 fn check_all(text: &str) {
@@ -149,7 +87,7 @@ enum Mutation {
     Delete(usize),
     Repeat(usize),
     Swap(usize, usize),
-    Replace(usize, usize),
+    Replace(usize, &'static str),
 }
 
 fn mutation() -> impl Strategy<Value = Mutation> {
@@ -157,7 +95,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
         any::<usize>().prop_map(Mutation::Delete),
         any::<usize>().prop_map(Mutation::Repeat),
         (any::<usize>(), any::<usize>()).prop_map(|(a, b)| Mutation::Swap(a, b)),
-        (any::<usize>(), 0..WORDS.len()).prop_map(|(a, w)| Mutation::Replace(a, w)),
+        (any::<usize>(), token()).prop_map(|(a, w)| Mutation::Replace(a, w)),
     ]
 }
 
@@ -181,7 +119,7 @@ fn mutate(text: &str, mutations: &[Mutation]) -> String {
                 tokens.insert(i % n, t);
             }
             Mutation::Swap(a, b) => tokens.swap(a % n, b % n),
-            Mutation::Replace(i, w) => tokens[i % n] = format!("{} ", WORDS[w]),
+            Mutation::Replace(i, w) => tokens[i % n] = format!("{w} "),
         }
     }
     tokens.concat()
@@ -196,9 +134,8 @@ proptest! {
     }
 
     #[test]
-    fn token_soups_never_panic(words in proptest::collection::vec(0..WORDS.len(), 0..60)) {
-        let text: Vec<&str> = words.iter().map(|&w| WORDS[w]).collect();
-        check_all(&format!("grammar soup\n{}", text.join(" ")));
+    fn token_soups_never_panic(text in soup(60)) {
+        check_all(&text);
     }
 
     #[test]

@@ -2,6 +2,8 @@
 //! mutated valid grammars; on every grammar that parses, `format` is idempotent and
 //! `parse(format(g))` is `g`; on generated syntax trees, the same from the tree side.
 
+mod common;
+
 use gazegrammar::grammar::ast::{
     ActionCall, Arg, EventKind, EventSpec, Grammar, Grip, Guard, GuardExpr, Holds, Ident,
     IgnoreDecl, InitialDecl, Item, KindDecl, Literal, Pattern, PropertyDecl, PropertyKind,
@@ -11,6 +13,8 @@ use gazegrammar::grammar::render::{human, json};
 use gazegrammar::grammar::{SourceFile, Span, format, is_keyword, parse};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
+
+use common::tokens::{soup, token};
 
 const ASSIST: &str = include_str!("../grammars/assist.grammar");
 
@@ -36,67 +40,6 @@ fn check_text(text: &str) -> Result<(), TestCaseError> {
         }
     }
     Ok(())
-}
-
-/// Words, punctuation and layout of the language, for token soups and mutations.
-const TOKENS: &[&str] = &[
-    "grammar",
-    "state",
-    "initial",
-    "kind",
-    "on",
-    "ignore",
-    "from",
-    "to",
-    "do",
-    "when",
-    "property",
-    "never",
-    "always",
-    "reaches",
-    "unless",
-    "holds",
-    "at",
-    "intent",
-    "grasp_lost",
-    "action_failed",
-    "entry",
-    "grip",
-    "open",
-    "closed",
-    "nothing",
-    "any",
-    "not",
-    "and",
-    "or",
-    "class",
-    "idle",
-    "cup",
-    "G",
-    "P",
-    "reach",
-    "gaze",
-    "hold_s",
-    "=",
-    ",",
-    "!",
-    "(",
-    ")",
-    "3",
-    "-1.5e2",
-    "1e999",
-    "# note\n",
-    "\n",
-    "\n\n",
-    "é",
-    ";",
-    "\t",
-    "#",
-    "\r\n",
-];
-
-fn token() -> impl Strategy<Value = &'static str> {
-    proptest::sample::select(TOKENS)
 }
 
 /// assist.grammar cut into words, punctuation, whitespace runs and comments.
@@ -344,8 +287,8 @@ proptest! {
     }
 
     #[test]
-    fn token_soup(tokens in prop::collection::vec(token(), 0..40)) {
-        check_text(&format!("grammar g {}", tokens.join(" ")))?;
+    fn token_soup(text in soup(40)) {
+        check_text(&text)?;
     }
 
     #[test]

@@ -9,34 +9,13 @@ mod reference;
 
 use std::collections::HashSet;
 
-use gazegrammar::catalog::{AffordanceSet, Catalog, ClassId};
 use gazegrammar::grammar;
 use gazegrammar::machine::generate::{Options, generate};
-use gazegrammar::machine::{self, StateId, Stimulus, TransitionId, VerifyOptions, codes};
+use gazegrammar::machine::{self, StateId, TransitionId, VerifyOptions, codes};
 
-use reference::{Obs, Reference};
+use reference::Reference;
 
 const GRAMMARS: u64 = 300;
-
-fn stimulus(catalog: &Catalog, obs: &Obs) -> Stimulus {
-    match obs {
-        Obs::Intent { bits, class } => Stimulus::Intent {
-            affordances: AffordanceSet(*bits),
-            class: class.as_ref().map(|name| {
-                ClassId(
-                    catalog
-                        .objects
-                        .classes
-                        .iter()
-                        .position(|c| &c.name == name)
-                        .expect("a catalogued class"),
-                )
-            }),
-        },
-        Obs::GraspLost => Stimulus::GraspLost,
-        Obs::ActionFailed => Stimulus::ActionFailed,
-    }
-}
 
 #[test]
 fn verdicts_equal_brute_force_on_generated_grammars() {
@@ -107,7 +86,7 @@ fn verdicts_equal_brute_force_on_generated_grammars() {
                 let candidates = r.candidates(s, o);
                 nondeterministic |= candidates.len() > 1;
                 assert_eq!(
-                    m.fire(StateId(s), &stimulus(&g.catalog, o)),
+                    m.fire(StateId(s), &o.stimulus(&g.catalog)),
                     candidates.first().map(|&t| TransitionId(t)),
                     "{context}: fire in {} on {o:?}",
                     r.states[s].name

@@ -11,9 +11,9 @@ use std::path::Path;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
-use gazegrammar::catalog::{AffordanceSet, Catalog, ClassId};
+use gazegrammar::catalog::Catalog;
 use gazegrammar::grammar::{self, SourceFile};
-use gazegrammar::machine::{self, Machine, StateId, Stimulus, TransitionId};
+use gazegrammar::machine::{self, Machine, StateId, TransitionId};
 
 use reference::{Conf, Obs, RProperty, Reference};
 
@@ -25,27 +25,6 @@ fn load(grammar: &str) -> (grammar::ast::Grammar, Catalog) {
         .expect("the repository's catalogue loads");
     let source = SourceFile::read(root.join(grammar)).expect("grammar is readable");
     (grammar::parse(&source).expect("grammar parses"), catalog)
-}
-
-/// The machine's stimulus for a reference observation.
-fn stimulus(catalog: &Catalog, obs: &Obs) -> Stimulus {
-    match obs {
-        Obs::Intent { bits, class } => Stimulus::Intent {
-            affordances: AffordanceSet(*bits),
-            class: class.as_ref().map(|name| {
-                ClassId(
-                    catalog
-                        .objects
-                        .classes
-                        .iter()
-                        .position(|c| &c.name == name)
-                        .expect("a catalogued class"),
-                )
-            }),
-        },
-        Obs::GraspLost => Stimulus::GraspLost,
-        Obs::ActionFailed => Stimulus::ActionFailed,
-    }
 }
 
 /// True when `target` can be reached from `conf` (breadth-first, by the reference).
@@ -92,7 +71,7 @@ fn run(grammar: &str, seed: u64, all_affordances: bool) {
                 candidates.len() <= 1,
                 "step {step}: {o:?} fires {candidates:?}"
             );
-            let fire = machine.fire(StateId(state), &stimulus(&catalog, o));
+            let fire = machine.fire(StateId(state), &o.stimulus(&catalog));
             assert_eq!(
                 fire,
                 candidates.first().map(|&t| TransitionId(t)),

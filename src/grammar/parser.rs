@@ -358,26 +358,28 @@ impl Parser<'_> {
         if depth > MAX_GUARD_DEPTH {
             return Err(self.too_deep(true));
         }
-        let mut parts = vec![self.gand(depth)?];
+        let first = self.gand(depth)?;
+        if self.eat_keyword(Keyword::Or).is_none() {
+            return Ok(first);
+        }
+        let mut parts = vec![first, self.gand(depth)?];
         while self.eat_keyword(Keyword::Or).is_some() {
             parts.push(self.gand(depth)?);
         }
-        Ok(match parts.len() {
-            1 => parts.remove(0),
-            _ => GuardExpr::Any(parts),
-        })
+        Ok(GuardExpr::Any(parts))
     }
 
     /// `gnot ("and" gnot)*`. One part alone is that part.
     fn gand(&mut self, depth: usize) -> Parsed<GuardExpr> {
-        let mut parts = vec![self.gnot(depth)?];
+        let first = self.gnot(depth)?;
+        if self.eat_keyword(Keyword::And).is_none() {
+            return Ok(first);
+        }
+        let mut parts = vec![first, self.gnot(depth)?];
         while self.eat_keyword(Keyword::And).is_some() {
             parts.push(self.gnot(depth)?);
         }
-        Ok(match parts.len() {
-            1 => parts.remove(0),
-            _ => GuardExpr::All(parts),
-        })
+        Ok(GuardExpr::All(parts))
     }
 
     /// `"not" gnot | "class" NAME | "(" gor ")"`.

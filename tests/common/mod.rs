@@ -4,3 +4,4 @@
 pub mod assist;
 pub mod peers;
 pub mod spin;
+pub mod tokens;

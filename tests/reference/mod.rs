@@ -6,8 +6,9 @@
 
 use std::collections::{HashMap, HashSet, VecDeque};
 
-use gazegrammar::catalog::{Catalog, HoldsChange, HoldsRequirement};
+use gazegrammar::catalog::{AffordanceSet, Catalog, ClassId, HoldsChange, HoldsRequirement};
 use gazegrammar::grammar::ast::{self, EventKind, Grip, GuardExpr, Holds, Item};
+use gazegrammar::machine::Stimulus;
 
 /// Required-set and required-clear bit masks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -70,6 +71,30 @@ pub enum Obs {
     Intent { bits: u32, class: Option<String> },
     GraspLost,
     ActionFailed,
+}
+
+impl Obs {
+    /// The machine's stimulus for this observation (the class found by name in `catalog`):
+    /// how the tests hand the reference's observations to `Machine::fire`.
+    pub fn stimulus(&self, catalog: &Catalog) -> Stimulus {
+        match self {
+            Obs::Intent { bits, class } => Stimulus::Intent {
+                affordances: AffordanceSet(*bits),
+                class: class.as_ref().map(|name| {
+                    ClassId(
+                        catalog
+                            .objects
+                            .classes
+                            .iter()
+                            .position(|c| &c.name == name)
+                            .expect("a catalogued class"),
+                    )
+                }),
+            },
+            Obs::GraspLost => Stimulus::GraspLost,
+            Obs::ActionFailed => Stimulus::ActionFailed,
+        }
+    }
 }
 
 /// A concrete configuration: state index and held bits (`None`: nothing).

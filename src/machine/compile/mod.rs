@@ -134,7 +134,7 @@ fn first_declarations<'g, T>(
 where
     T: Declared,
 {
-    let mut seen = std::collections::HashSet::new();
+    let mut seen: std::collections::HashSet<_, foldhash::fast::FixedState> = Default::default();
     grammar
         .items
         .iter()

@@ -3,6 +3,8 @@
 
 use std::collections::HashMap;
 
+use foldhash::fast::FixedState;
+
 use crate::catalog::Catalog;
 use crate::grammar::ast::{Grammar, Ident, Item};
 use crate::grammar::diagnostic::did_you_mean;
@@ -14,13 +16,13 @@ use crate::machine::model::StateId;
 pub struct Names<'a> {
     pub catalog: &'a Catalog,
     /// State name -> index in declaration order (first declaration wins).
-    pub states: HashMap<&'a str, StateId>,
+    pub states: HashMap<&'a str, StateId, FixedState>,
     state_order: Vec<&'a str>,
     /// Kind name -> index in declaration order (first declaration wins).
-    pub kinds: HashMap<&'a str, usize>,
+    pub kinds: HashMap<&'a str, usize, FixedState>,
     kind_order: Vec<&'a str>,
     /// Bit name -> bit index.
-    pub bits: HashMap<&'a str, usize>,
+    pub bits: HashMap<&'a str, usize, FixedState>,
 }
 
 impl<'a> Names<'a> {
@@ -39,14 +41,14 @@ impl<'a> Names<'a> {
             .collect();
         let mut names = Names {
             catalog,
-            states: HashMap::new(),
+            states: HashMap::default(),
             state_order: Vec::new(),
-            kinds: HashMap::new(),
+            kinds: HashMap::default(),
             kind_order: Vec::new(),
             bits,
         };
-        let mut state_spans: HashMap<&str, &Span> = HashMap::new();
-        let mut kind_spans: HashMap<&str, &Span> = HashMap::new();
+        let mut state_spans: HashMap<&str, &Span, FixedState> = HashMap::default();
+        let mut kind_spans: HashMap<&str, &Span, FixedState> = HashMap::default();
         for item in &grammar.items {
             match item {
                 Item::State(s) => {

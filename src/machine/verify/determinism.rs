@@ -4,6 +4,8 @@
 
 use std::collections::HashSet;
 
+use foldhash::fast::FixedState;
+
 use crate::grammar::Diagnostic;
 use crate::machine::codes;
 use crate::machine::model::{StateId, TransitionId};
@@ -13,8 +15,8 @@ use super::domain::Domain;
 /// Runs the determinism checks.
 pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
     let machine = domain.machine;
-    let mut pairs: HashSet<(TransitionId, TransitionId)> = HashSet::new();
-    let mut conflicts: HashSet<(TransitionId, usize)> = HashSet::new();
+    let mut pairs: HashSet<(TransitionId, TransitionId), FixedState> = HashSet::default();
+    let mut conflicts: HashSet<(TransitionId, usize), FixedState> = HashSet::default();
     for s in 0..machine.states.len() {
         let state = StateId(s);
         let name = &machine.states[s].name;

@@ -3,6 +3,8 @@
 
 use std::collections::HashMap;
 
+use foldhash::fast::FixedState;
+
 use crate::grammar::Diagnostic;
 use crate::machine::codes;
 use crate::machine::model::StateId;
@@ -29,7 +31,7 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
     }
     // Bucket states by the concrete user states they match (linear in states × objects);
     // each state is reported once, against the first earlier state it shares a bucket with.
-    let mut buckets: HashMap<UserState, StateId> = HashMap::new();
+    let mut buckets: HashMap<UserState, StateId, FixedState> = HashMap::default();
     for s in 0..machine.states.len() {
         let state = StateId(s);
         let mut overlap = None;
