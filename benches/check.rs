@@ -11,8 +11,9 @@
 //!
 //! `cargo bench --bench check -- --warm-up-time 1 --measurement-time 3`
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
@@ -21,26 +22,7 @@ use gazegrammar::grammar::{self, SourceFile};
 use gazegrammar::machine::generate::{BENCH_SIZES, Generated, Options, generate};
 use gazegrammar::machine::{self, Verification, VerifyOptions};
 
-/// The CPU time this thread has used.
-fn thread_cpu_time() -> Duration {
-    let mut t = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `t` is a valid, writable timespec; the clock id is a constant the OS defines.
-    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
-    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
-    Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
-}
-
-/// The thread CPU time of `iters` runs of `f`.
-fn cpu_time<T>(iters: u64, mut f: impl FnMut() -> T) -> Duration {
-    let start = thread_cpu_time();
-    for _ in 0..iters {
-        std::hint::black_box(f());
-    }
-    thread_cpu_time() - start
-}
+use common::cpu_time;
 
 /// A benchmark model written to disk, as `gazegrammar check` reads it.
 struct Model {

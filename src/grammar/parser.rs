@@ -352,34 +352,36 @@ impl Parser<'_> {
         }))
     }
 
-    /// `gand ("or" gand)*`; `depth` counts the `not`s and parentheses around it. One part
-    /// alone is that part.
+    /// `gand ("or" gand)*`; `depth` counts the `not`s and parentheses around it.
     fn gor(&mut self, depth: usize) -> Parsed<GuardExpr> {
         if depth > MAX_GUARD_DEPTH {
             return Err(self.too_deep(true));
         }
-        let first = self.gand(depth)?;
-        if self.eat_keyword(Keyword::Or).is_none() {
-            return Ok(first);
-        }
-        let mut parts = vec![first, self.gand(depth)?];
-        while self.eat_keyword(Keyword::Or).is_some() {
-            parts.push(self.gand(depth)?);
-        }
-        Ok(GuardExpr::Any(parts))
+        self.joined(depth, Keyword::Or, Self::gand, GuardExpr::Any)
     }
 
-    /// `gnot ("and" gnot)*`. One part alone is that part.
+    /// `gnot ("and" gnot)*`.
     fn gand(&mut self, depth: usize) -> Parsed<GuardExpr> {
-        let first = self.gnot(depth)?;
-        if self.eat_keyword(Keyword::And).is_none() {
+        self.joined(depth, Keyword::And, Self::gnot, GuardExpr::All)
+    }
+
+    /// `part (operator part)*`, joined by `join`; one part alone is that part.
+    fn joined(
+        &mut self,
+        depth: usize,
+        operator: Keyword,
+        part: fn(&mut Self, usize) -> Parsed<GuardExpr>,
+        join: fn(Vec<GuardExpr>) -> GuardExpr,
+    ) -> Parsed<GuardExpr> {
+        let first = part(self, depth)?;
+        if self.eat_keyword(operator).is_none() {
             return Ok(first);
         }
-        let mut parts = vec![first, self.gnot(depth)?];
-        while self.eat_keyword(Keyword::And).is_some() {
-            parts.push(self.gnot(depth)?);
+        let mut parts = vec![first, part(self, depth)?];
+        while self.eat_keyword(operator).is_some() {
+            parts.push(part(self, depth)?);
         }
-        Ok(GuardExpr::All(parts))
+        Ok(join(parts))
     }
 
     /// `"not" gnot | "class" NAME | "(" gor ")"`.
