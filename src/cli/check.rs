@@ -1,14 +1,15 @@
 //! `gazegrammar check`: parse, load the catalogue, compile and verify a grammar; print the
 //! diagnostics (human on stderr, or one JSON object on stdout) and exit 0, 1 or 2.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
+
+use super::input::CatalogArgs;
 use serde::Serialize;
 use serde_json::Value;
 
-use gazegrammar::catalog::Catalog;
 use gazegrammar::grammar::{self, Diagnostic, SourceFile};
 use gazegrammar::machine::{self, VerifyOptions, codes};
 
@@ -25,13 +26,8 @@ pub struct CheckArgs {
     /// The grammar file to check.
     #[arg(required_unless_present = "explain")]
     grammar: Option<PathBuf>,
-    /// `objects.yaml` (default: found from the grammar's directory's parent, then the current
-    /// directory and its ancestors).
-    #[arg(long, value_name = "FILE")]
-    objects: Option<PathBuf>,
-    /// The actions directory (default: `actions/` beside `objects.yaml`).
-    #[arg(long, value_name = "DIR")]
-    actions: Option<PathBuf>,
+    #[command(flatten)]
+    catalog: CatalogArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Human)]
     format: Format,
@@ -158,7 +154,7 @@ fn check(args: &CheckArgs, path: PathBuf) -> Outcome {
         }
     };
     outcome.name = Some(parsed.name.name.clone());
-    let catalog = match load_catalog(args, &path) {
+    let catalog = match args.catalog.load(&path) {
         Ok(catalog) => catalog,
         Err(ds) => {
             outcome.diagnostics = ds;
@@ -182,47 +178,6 @@ fn check(args: &CheckArgs, path: PathBuf) -> Outcome {
     outcome.properties = Some((verification.properties.len(), violated));
     outcome.diagnostics = verification.diagnostics;
     outcome
-}
-
-/// Loads the catalogue named by the flags, or found from the repository layout.
-fn load_catalog(args: &CheckArgs, grammar: &Path) -> Result<Catalog, Vec<Diagnostic>> {
-    let objects = match &args.objects {
-        Some(objects) => objects.clone(),
-        None => find_objects(grammar).ok_or_else(|| {
-            let empty = SourceFile::new("objects.yaml", "");
-            vec![
-                Diagnostic::error(
-                    "E029",
-                    empty.span(0, 0),
-                    "cannot find `objects.yaml` beside the grammar's directory or in the current directory or above",
-                )
-                .with_help("pass `--objects FILE` (and `--actions DIR`)"),
-            ]
-        })?,
-    };
-    let actions = match &args.actions {
-        Some(actions) => actions.clone(),
-        None => objects
-            .parent()
-            .map_or_else(|| PathBuf::from("actions"), |dir| dir.join("actions")),
-    };
-    Catalog::load(&objects, &actions)
-}
-
-/// `objects.yaml` in the grammar's directory's parent, else in the current directory or the
-/// nearest ancestor that has one.
-pub(super) fn find_objects(grammar: &Path) -> Option<PathBuf> {
-    let beside = grammar
-        .parent()
-        .and_then(Path::parent)
-        .map(|dir| dir.join("objects.yaml"));
-    if let Some(beside) = beside.filter(|p| p.is_file()) {
-        return Some(beside);
-    }
-    let cwd = std::env::current_dir().ok()?;
-    cwd.ancestors()
-        .map(|dir| dir.join("objects.yaml"))
-        .find(|p| p.is_file())
 }
 
 /// `assist: 4 states, 9 transitions, 3 properties verified`, or what failed.
