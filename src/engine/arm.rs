@@ -38,6 +38,13 @@ pub struct ToolRotation {
 }
 
 impl ToolRotation {
+    /// Whether the pivot, the axis and the angle are all finite (no NaN, no infinity).
+    pub fn is_finite(&self) -> bool {
+        self.angle_rad.is_finite()
+            && self.pivot_m.iter().all(|c| c.is_finite())
+            && self.axis.iter().all(|c| c.is_finite())
+    }
+
     /// The tool pose after this rotation, starting from `start`.
     pub fn end_pose(&self, start: &Pose) -> Pose {
         start.rotated_about(&self.pivot_m, &self.axis, self.angle_rad)

@@ -142,10 +142,7 @@ impl SafetyLimits {
         start: &Pose,
         rotation: &ToolRotation,
     ) -> Result<(), SafetyViolation> {
-        let finite = rotation.angle_rad.is_finite()
-            && rotation.pivot_m.iter().all(|c| c.is_finite())
-            && rotation.axis.iter().all(|c| c.is_finite());
-        if !finite || !start.is_finite() {
+        if !rotation.is_finite() || !start.is_finite() {
             return Err(SafetyViolation::NotFinite);
         }
         let pieces = (rotation.angle_rad.abs() / ROTATION_CHECK_STEP_RAD)

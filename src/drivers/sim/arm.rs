@@ -331,10 +331,7 @@ impl Arm for SimArm {
         rotation: &ToolRotation,
         limits: &AngularLimits,
     ) -> Result<(), ArmError> {
-        let finite = rotation.angle_rad.is_finite()
-            && rotation.pivot_m.iter().all(|c| c.is_finite())
-            && rotation.axis.iter().all(|c| c.is_finite());
-        if !finite {
+        if !rotation.is_finite() {
             return Err(ArmError::InvalidCommand("rotation is not finite"));
         }
         check_angular(limits)?;

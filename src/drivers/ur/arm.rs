@@ -372,13 +372,7 @@ impl Arm for UrArm {
         rotation: &ToolRotation,
         limits: &AngularLimits,
     ) -> Result<(), ArmError> {
-        let finite = rotation
-            .pivot_m
-            .iter()
-            .chain(rotation.axis.iter())
-            .all(|c| c.is_finite())
-            && rotation.angle_rad.is_finite();
-        if !finite {
+        if !rotation.is_finite() {
             return Err(ArmError::InvalidCommand("rotation is not finite"));
         }
         if rotation.angle_rad.abs() > std::f64::consts::PI {
