@@ -13,19 +13,6 @@ use gazegrammar::perception::grasp::GraspState;
 use gazegrammar::perception::{GazedObject, Observation, Region};
 use proptest::prelude::*;
 
-fn motions(world: &World) -> usize {
-    world
-        .arm_commands()
-        .iter()
-        .filter(|c| {
-            matches!(
-                c,
-                ArmCommand::MoveLinear { .. } | ArmCommand::RotateTool { .. }
-            )
-        })
-        .count()
-}
-
 fn observation(
     time_s: f64,
     world: &World,
@@ -137,7 +124,7 @@ fn a_closed_reading_in_idle_is_a_fault_without_motion() {
     world.feed_grasp = true;
     world.settle(5.0);
     assert_eq!(world.engine.state(), world.state("idle"));
-    assert_eq!(motions(&world), 0);
+    assert_eq!(world.motions(), 0);
 }
 
 #[test]
@@ -147,7 +134,7 @@ fn an_open_reading_while_holding_reconciles_to_idle() {
     world.intent_at(1);
     world.settle(20.0);
     assert_eq!(world.engine.state(), world.state("vessel"));
-    let moves = motions(&world);
+    let moves = world.motions();
     world.feed_grasp = false;
     world.handle(Input::Grasp {
         time_s: world.now,
@@ -155,7 +142,7 @@ fn an_open_reading_while_holding_reconciles_to_idle() {
     });
     assert_eq!(world.engine.state(), world.state("idle"));
     world.run_for(1.0);
-    assert_eq!(motions(&world), moves);
+    assert_eq!(world.motions(), moves);
 }
 
 #[test]
@@ -195,7 +182,7 @@ fn a_step_that_never_finishes_times_out_and_stops_the_arm() {
     // `empty` and the release runs (and times out too, on this glove).
     assert!(time_s > 2.0);
     assert!(!world.engine.is_busy());
-    assert_eq!(motions(&world), 2);
+    assert_eq!(world.motions(), 2);
 }
 
 proptest! {

@@ -35,19 +35,6 @@ fn faults(world: &World) -> Vec<FaultReason> {
         .collect()
 }
 
-fn motions(world: &World) -> usize {
-    world
-        .arm_commands()
-        .iter()
-        .filter(|c| {
-            matches!(
-                c,
-                ArmCommand::MoveLinear { .. } | ArmCommand::RotateTool { .. }
-            )
-        })
-        .count()
-}
-
 #[test]
 fn intents_are_ignored_while_a_plan_runs() {
     let mut world = World::paper();
@@ -202,7 +189,7 @@ fn closing_on_nothing_fires_the_failure_transition_and_releases() {
         [GloveCommand::Close { .. }, GloveCommand::Open { .. }]
     ));
     // The release moves no arm: only the three moves of reach and grasp.
-    assert_eq!(motions(&world), 3);
+    assert_eq!(world.motions(), 3);
 }
 
 #[test]
@@ -212,11 +199,11 @@ fn a_slip_while_holding_releases_without_moving_the_arm() {
     world.intent_at(1);
     world.settle(20.0);
     assert_eq!(world.engine.state(), world.state("vessel"));
-    let moves = motions(&world);
+    let moves = world.motions();
     world.slip();
     world.settle(5.0);
     assert_eq!(world.engine.state(), world.state("idle"));
-    assert_eq!(motions(&world), moves);
+    assert_eq!(world.motions(), moves);
     assert!(matches!(
         world.glove_commands().last(),
         Some(GloveCommand::Open { .. })

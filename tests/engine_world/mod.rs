@@ -320,6 +320,19 @@ impl World {
         self.engine.arm().inner().commands()
     }
 
+    /// How many arm motions (linear moves and tool rotations) were commanded.
+    pub fn motions(&self) -> usize {
+        self.arm_commands()
+            .iter()
+            .filter(|c| {
+                matches!(
+                    c,
+                    ArmCommand::MoveLinear { .. } | ArmCommand::RotateTool { .. }
+                )
+            })
+            .count()
+    }
+
     pub fn glove_commands(&self) -> &[GloveCommand] {
         self.engine.glove().commands()
     }
