@@ -96,11 +96,7 @@ fn a_protective_stop_mid_move_is_a_latched_fault_until_recovered() {
     std::thread::sleep(Duration::from_millis(350));
     arm.clear_fault(now(start)).unwrap();
     poll_until(&mut arm, start, Duration::from_millis(100), |_| false);
-    arm.move_linear(now(start), &target, &LIMITS).unwrap();
-    let status = poll_until(&mut arm, start, Duration::from_secs(5), |s| {
-        s != ArmStatus::Moving
-    });
-    assert_eq!(status, ArmStatus::Steady, "{:?}", arm.last_error());
+    assert_moves_to(&mut arm, start, &target);
 }
 
 #[test]
@@ -153,11 +149,7 @@ fn a_dropped_connection_faults_then_the_driver_reconnects() {
     );
     arm.clear_fault(now(start)).unwrap();
     let target = offset(&arm.pose(), 0.0, -0.05, 0.0);
-    arm.move_linear(now(start), &target, &LIMITS).unwrap();
-    let status = poll_until(&mut arm, start, Duration::from_secs(5), |s| {
-        s != ArmStatus::Moving
-    });
-    assert_eq!(status, ArmStatus::Steady, "{:?}", arm.last_error());
+    assert_moves_to(&mut arm, start, &target);
 }
 
 #[test]
@@ -177,11 +169,7 @@ fn an_emergency_stop_stays_until_released() {
     sim.inject(Fault::ReleaseEmergencyStop);
     arm.clear_fault(now(start)).unwrap();
     poll_until(&mut arm, start, Duration::from_millis(100), |_| false);
-    arm.move_linear(now(start), &target, &LIMITS).unwrap();
-    let status = poll_until(&mut arm, start, Duration::from_secs(5), |s| {
-        s != ArmStatus::Moving
-    });
-    assert_eq!(status, ArmStatus::Steady, "{:?}", arm.last_error());
+    assert_moves_to(&mut arm, start, &target);
 }
 
 #[test]

@@ -92,6 +92,15 @@ pub fn poll_until(
 }
 
 /// A pose `dx, dy, dz` metres from `pose`, same orientation.
+/// Moves to `target` and waits (up to 5 s) until the arm is steady there.
+pub fn assert_moves_to(arm: &mut UrArm, start: Instant, target: &Pose) {
+    arm.move_linear(now(start), target, &LIMITS).unwrap();
+    let status = poll_until(arm, start, Duration::from_secs(5), |s| {
+        s != ArmStatus::Moving
+    });
+    assert_eq!(status, ArmStatus::Steady, "{:?}", arm.last_error());
+}
+
 pub fn offset(pose: &Pose, dx: f64, dy: f64, dz: f64) -> Pose {
     let p = pose.position;
     pose.with_position(gazegrammar::perception::frames::Point3::new(
