@@ -311,8 +311,9 @@ mod tests {
 
     #[test]
     fn every_keyword_is_spelt_back() {
-        for keyword in Keyword::ALL {
+        for (i, keyword) in Keyword::ALL.into_iter().enumerate() {
             assert_eq!(Keyword::of(keyword.word()), Some(keyword));
+            assert_eq!(keyword as usize, i, "ALL is in declaration order");
         }
     }
 }

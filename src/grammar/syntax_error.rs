@@ -84,9 +84,8 @@ impl Expected {
     fn index(self) -> u32 {
         let keywords = BEFORE_KEYWORDS.len() as u32;
         match self {
-            Expected::Keyword(k) => {
-                keywords + Keyword::ALL.iter().position(|&w| w == k).unwrap_or(0) as u32
-            }
+            // `Keyword::ALL` is in declaration order, so the discriminant is the position.
+            Expected::Keyword(k) => keywords + k as u32,
             Expected::End => keywords + Keyword::ALL.len() as u32,
             other => BEFORE_KEYWORDS
                 .iter()
