@@ -6,8 +6,10 @@
 //! the development machine is shared, and under load wall time mostly measures waiting.
 
 use std::hint::black_box;
-use std::time::Duration;
 
+mod common;
+
+use common::cpu_time;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gazegrammar::perception::camera::{CameraModel, Distortion, Intrinsics, Method, Pixel};
 use gazegrammar::perception::depth::{DepthImage, DepthWindow};
@@ -19,27 +21,6 @@ use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
 const BATCH: usize = 1024;
-
-/// The calling thread's CPU time.
-fn thread_cpu_time() -> Duration {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `ts` is a valid, writable timespec; the clock id is a constant Linux knows.
-    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
-    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
-}
-
-/// Runs `body` `iters` times and returns the CPU time it took.
-fn cpu_timed(iters: u64, mut body: impl FnMut()) -> Duration {
-    let start = thread_cpu_time();
-    for _ in 0..iters {
-        body();
-    }
-    thread_cpu_time() - start
-}
 
 fn rig(distortion: Distortion, method: Method) -> GazeRig {
     let k = Intrinsics {
@@ -113,7 +94,7 @@ fn deprojection(c: &mut Criterion) {
         let rig = rig(distortion, method);
         group.bench_function(name, |b| {
             b.iter_custom(|iters| {
-                cpu_timed(iters, || {
+                cpu_time(iters, || {
                     for &(pixel, depth, _) in &batch {
                         let _ = black_box(rig.to_base(black_box(pixel), depth, &head));
                     }
@@ -129,7 +110,7 @@ fn deprojection(c: &mut Criterion) {
     let mut points = Vec::with_capacity(BATCH);
     group.bench_function("inverse brown-conrady batch (4 lanes) + transforms", |b| {
         b.iter_custom(|iters| {
-            cpu_timed(iters, || {
+            cpu_time(iters, || {
                 points.clear();
                 ibc.camera.deproject_batch(black_box(&pairs), &mut points);
                 for p in points.iter().flatten() {
@@ -141,7 +122,7 @@ fn deprojection(c: &mut Criterion) {
     let rig = rig(Distortion::None, Method::Pinhole);
     group.bench_function("pose slerp + pinhole none + transforms", |b| {
         b.iter_custom(|iters| {
-            cpu_timed(iters, || {
+            cpu_time(iters, || {
                 for &(pixel, depth, t) in &batch {
                     if let Ok(head) = track.at(black_box(t)) {
                         let _ = black_box(rig.to_base(pixel, depth, &head));
@@ -173,7 +154,7 @@ fn depth_median(c: &mut Criterion) {
         let window = DepthWindow::new(size, 0.2, 10.0).unwrap();
         group.bench_function(format!("{size}x{size}"), |b| {
             b.iter_custom(|iters| {
-                cpu_timed(iters, || {
+                cpu_time(iters, || {
                     for &(pixel, _, _) in &batch {
                         let _ = black_box(image.depth_at(black_box(pixel), &window));
                     }

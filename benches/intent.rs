@@ -12,6 +12,8 @@
 
 use std::hint::black_box;
 
+mod common;
+
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{BatchSize, Criterion, Throughput, criterion_main};
 use gazegrammar::catalog::{AffordanceSet, ObjectClass, Objects, Shape};
@@ -134,14 +136,7 @@ fn config(max_skew_s: f64) -> ObserverConfig {
 struct ThreadCpuTime;
 
 fn thread_cpu_ns() -> u64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `ts` is a valid timespec for clock_gettime to fill.
-    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
-    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
+    common::thread_cpu_time().as_nanos() as u64
 }
 
 impl Measurement for ThreadCpuTime {

@@ -1,4 +1,5 @@
-//! Helpers shared by the benchmarks.
+//! Helpers shared by the benchmarks (each bench uses the part it needs).
+#![allow(dead_code)]
 
 use std::time::Duration;
 
