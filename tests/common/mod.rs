@@ -5,3 +5,4 @@ pub mod assist;
 pub mod peers;
 pub mod recording;
 pub mod spin;
+pub mod tokens;
