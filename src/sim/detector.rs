@@ -6,7 +6,7 @@ use rand::RngExt;
 use rand_pcg::Pcg64;
 
 use super::noise::{Noise, chance, gaussian};
-use super::scene::{Scene, Thing};
+use super::scene::{Scene, Solid, Thing};
 use crate::perception::camera::CameraModel;
 use crate::perception::detections::{Detection, DetectionFrame};
 use crate::perception::frames::{Base, Camera, Isometry, Point3};
@@ -43,7 +43,7 @@ impl SimDetector {
         let boxes = scene
             .things
             .iter()
-            .map(|t| self.object_box(t, pose))
+            .map(|t| outline_box(&self.camera, &t.solid, pose))
             .chain(std::iter::once(self.table_box(scene, pose)));
         let things: Vec<&Thing> = scene
             .things
@@ -90,28 +90,6 @@ impl SimDetector {
         )
     }
 
-    /// The box of the projected corners of an object's bounding box (scene coordinates).
-    fn object_box(&self, thing: &Thing, pose: &Isometry<Camera, Base>) -> Option<[f64; 4]> {
-        let to_camera = pose.inverse();
-        let mut b = [
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        ];
-        for corner in thing.solid.bounding_corners() {
-            let p = to_camera.transform(&Point3::<Base>::from_vector(corner));
-            let px = self.camera.project(&p).ok()?;
-            b = [
-                b[0].min(px.u + 0.5),
-                b[1].min(px.v + 0.5),
-                b[2].max(px.u + 0.5),
-                b[3].max(px.v + 0.5),
-            ];
-        }
-        Some(b)
-    }
-
     /// The extent of the image where rays meet the table top.
     fn table_box(&self, scene: &Scene, pose: &Isometry<Camera, Base>) -> Option<[f64; 4]> {
         let k = self.camera.intrinsics();
@@ -143,4 +121,31 @@ impl SimDetector {
         }
         b[0].is_finite().then_some(b)
     }
+}
+
+/// The box around a solid's outline in the scene image (scene coordinates, before clipping),
+/// if every outline point is in front of the camera.
+pub fn outline_box(
+    camera: &CameraModel,
+    solid: &Solid,
+    pose: &Isometry<Camera, Base>,
+) -> Option<[f64; 4]> {
+    let to_camera = pose.inverse();
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for point in solid.outline(&pose.translation()) {
+        let p = to_camera.transform(&Point3::<Base>::from_vector(point));
+        let px = camera.project(&p).ok()?;
+        b = [
+            b[0].min(px.u + 0.5),
+            b[1].min(px.v + 0.5),
+            b[2].max(px.u + 0.5),
+            b[3].max(px.v + 0.5),
+        ];
+    }
+    Some(b)
 }

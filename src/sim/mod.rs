@@ -13,6 +13,7 @@ pub mod noise;
 pub mod rig;
 pub mod scene;
 pub mod setup;
+pub mod sight;
 pub mod task;
 pub mod world;
 

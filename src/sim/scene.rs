@@ -17,6 +17,8 @@ pub const GRID_CENTRE: [f64; 2] = [0.58, 0.0];
 pub const TABLE_X_M: [f64; 2] = [0.15, 1.05];
 /// See [`TABLE_X_M`].
 pub const TABLE_Y_M: [f64; 2] = [-0.55, 0.75];
+/// Points per circle of a solid's outline.
+const OUTLINE_POINTS: usize = 32;
 
 /// A solid in the base frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,6 +92,48 @@ impl Solid {
                 if i & 4 == 0 { min.z } else { max.z },
             )
         })
+    }
+
+    /// Points whose image from `eye` spans the solid's silhouette: a cylinder's two rim
+    /// circles, the circle where a sphere's surface is tangent to the rays from `eye`, a
+    /// box's corners. Their projections' bounding box is the box a detector fits around the
+    /// object's outline.
+    pub fn outline(&self, eye: &Vector3<f64>) -> Vec<Vector3<f64>> {
+        let circle = |centre: Vector3<f64>, normal: Vector3<f64>, radius: f64| {
+            let u = normal
+                .cross(&Vector3::x())
+                .try_normalize(1e-9)
+                .unwrap_or_else(|| normal.cross(&Vector3::y()).normalize());
+            let v = normal.cross(&u).normalize();
+            (0..OUTLINE_POINTS).map(move |i| {
+                let a = std::f64::consts::TAU * i as f64 / OUTLINE_POINTS as f64;
+                centre + (u * a.cos() + v * a.sin()) * radius
+            })
+        };
+        match *self {
+            Solid::Cylinder {
+                base,
+                radius_m,
+                height_m,
+            } => circle(base, Vector3::z(), radius_m)
+                .chain(circle(
+                    base + Vector3::new(0.0, 0.0, height_m),
+                    Vector3::z(),
+                    radius_m,
+                ))
+                .collect(),
+            Solid::Sphere { centre, radius_m } => {
+                let d = centre - eye;
+                let d2 = d.norm_squared();
+                if d2 <= radius_m * radius_m {
+                    return self.bounding_corners().to_vec();
+                }
+                let ring_centre = centre - d * (radius_m * radius_m / d2);
+                let ring_radius = radius_m * (d2 - radius_m * radius_m).sqrt() / d2.sqrt();
+                circle(ring_centre, d.normalize(), ring_radius).collect()
+            }
+            Solid::Cuboid { .. } => self.bounding_corners().to_vec(),
+        }
     }
 
     /// Its centre (the grasp point of a held object), metres.

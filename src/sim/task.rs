@@ -9,8 +9,9 @@ use rand::RngExt;
 use super::narrate::Line;
 use super::rig::{self, EYE_M};
 use super::scene::{self, Solid};
+use super::sight;
 use super::world::{World, WorldError, surface_distance};
-use crate::engine::EventKind;
+use crate::engine::{EventKind, IgnoreReason};
 use crate::perception::frames::{Base, Point3};
 
 /// The paper's two tasks.
@@ -152,46 +153,112 @@ pub enum Part {
     Right(f64),
 }
 
-/// Where on the right part the user looks while the dwell does not progress: they move
-/// their gaze about it, one spot per [`SPOT_S`].
+/// Where across the right part the user's eyes go while the dwell does not progress, as
+/// fractions of the radius from the middle: one spot per [`SPOT_S`].
 const RIGHT_SPOTS: [f64; 5] = [0.7, 0.5, 0.6, 0.85, 0.45];
+/// The heights on an object the user looks at, as fractions of its height, best first.
+const HEIGHTS: [f64; 4] = [0.6, 0.4, 0.8, 0.25];
 /// How long the user keeps one spot, seconds.
 const SPOT_S: f64 = 0.8;
+/// Offsets of the spots of a grid box the user may look at, from its centre, metres.
+const BOX_SPOTS_M: [f64; 5] = [0.0, -0.025, 0.025, -0.045, 0.045];
 
-/// A point on the side of the solid facing the eye, at the part's horizontal place.
-pub fn part_point(solid: &Solid, part: Part) -> Point3<Base> {
+/// A point on the side of the solid facing the eye, `across` its radius from the middle
+/// (negative: to the left) and `up` its height from the bottom (fractions).
+pub fn surface_point(solid: &Solid, across: f64, up: f64) -> Point3<Base> {
     let eye = Vector3::from(EYE_M);
     let centre = solid.centre();
-    let (radius, height_frac_z) = match *solid {
+    let (radius, z) = match *solid {
         Solid::Cylinder {
             radius_m,
             height_m,
             base,
-        } => (radius_m, base.z + 0.6 * height_m),
-        Solid::Sphere { radius_m, centre } => (radius_m, centre.z),
+        } => (radius_m, base.z + up * height_m),
+        Solid::Sphere { radius_m, centre } => (radius_m, centre.z + (2.0 * up - 1.0) * radius_m),
         Solid::Cuboid { min, max } => (
             ((max.x - min.x).min(max.y - min.y)) / 2.0,
-            (min.z + max.z) / 2.0,
+            min.z + up * (max.z - min.z),
         ),
     };
     let mut toward = eye - centre;
     toward.z = 0.0;
     let toward = toward.normalize();
     let right = Vector3::z().cross(&toward);
-    let s = match part {
-        Part::Left => -0.7,
-        Part::Middle => 0.0,
-        Part::Right(f) => f,
-    } * radius;
-    let front = (radius * radius - s * s).max(0.0).sqrt();
-    Point3::new(centre.x, centre.y, height_frac_z)
+    let s = across * radius;
+    let mut front = (radius * radius - s * s).max(0.0).sqrt();
+    if let Solid::Sphere { .. } = solid {
+        // The sphere narrows away from its equator.
+        let dz = z - centre.z;
+        front = (radius * radius - s * s - dz * dz).max(0.0).sqrt();
+    }
+    Point3::new(centre.x, centre.y, z)
         + crate::perception::frames::Vector3::from_vector(right * s + toward * front * 0.98)
 }
 
-/// The spot on the right part of thing `index` the user looks at `elapsed_s` into a dwell.
-fn right_spot(world: &World, index: usize, elapsed_s: f64) -> Point3<Base> {
-    let spot = RIGHT_SPOTS[(elapsed_s / SPOT_S) as usize % RIGHT_SPOTS.len()];
-    part_point(&world.scene.things[index].solid, Part::Right(spot))
+/// A bare spot of the table between the grid and the user, where they rest their eyes.
+fn rest_point() -> Point3<Base> {
+    Point3::new(scene::GRID_CENTRE[0], scene::GRID_CENTRE[1] + 0.3, 0.0)
+}
+
+/// The point of a part the user's head aims at.
+pub fn part_point(solid: &Solid, part: Part) -> Point3<Base> {
+    surface_point(solid, part_across(part)[0], HEIGHTS[0])
+}
+
+/// Where across the solid a part's spots are, fractions of the radius, best first.
+fn part_across(part: Part) -> Vec<f64> {
+    match part {
+        Part::Left => vec![-0.7, -0.55, -0.85],
+        Part::Middle => vec![0.0, -0.15, 0.15],
+        Part::Right(f) => vec![f],
+    }
+}
+
+/// Every spot of thing `index`'s part the user might look at, best first.
+fn part_candidates(world: &World, index: usize, parts: &[Part]) -> Vec<Point3<Base>> {
+    let solid = &world.scene.things[index].solid;
+    let mut spots = Vec::new();
+    for up in HEIGHTS {
+        for part in parts {
+            for across in part_across(*part) {
+                spots.push(surface_point(solid, across, up));
+            }
+        }
+    }
+    spots
+}
+
+/// The spots of thing `index`'s part the user can see clearly with the head aimed at the
+/// part; the head's aim point first.
+fn part_spots(world: &World, index: usize, parts: &[Part]) -> (Point3<Base>, Vec<Point3<Base>>) {
+    let aim = part_point(&world.scene.things[index].solid, parts[0]);
+    let camera = sight::aimed_camera(&aim, rig::camera().intrinsics().ppx);
+    let candidates = part_candidates(world, index, parts);
+    let (spots, _) = sight::clear_spots(&world.scene, Some(index), &candidates, |_| camera);
+    (aim, spots)
+}
+
+/// The spot of grid box `target` the user looks at to place something there, with the head
+/// turned to put it at the place column: the one nearest its centre that is in view and
+/// clear of the objects; and whether there is such a spot.
+fn box_spot(world: &World, target: usize) -> (Point3<Base>, bool) {
+    let centre = scene::box_centre(target);
+    let mut candidates: Vec<Point3<Base>> = BOX_SPOTS_M
+        .iter()
+        .flat_map(|dx| {
+            BOX_SPOTS_M
+                .iter()
+                .map(move |dy| Point3::new(centre.x() + dx, centre.y() + dy, 0.0))
+        })
+        .collect();
+    candidates.sort_by(|a, b| {
+        let d = |p: &Point3<Base>| (p.x() - centre.x()).hypot(p.y() - centre.y());
+        d(a).total_cmp(&d(b))
+    });
+    let (spots, clear) = sight::clear_spots(&world.scene, None, &candidates, |spot| {
+        sight::aimed_camera(spot, PLACE_COLUMN_PX)
+    });
+    (spots.first().copied().unwrap_or(centre), clear)
 }
 
 /// What the user is doing with the world: a task's goals.
@@ -209,14 +276,12 @@ impl World {
         Ok(())
     }
 
-    /// Glances at the left and middle parts of thing `index`.
+    /// Glances at the left and middle parts of thing `index`, at spots in clear view.
     fn inspect(&mut self, index: usize, out: &mut dyn FnMut(Line)) -> Result<(), WorldError> {
-        let centre_px = rig::camera().intrinsics().ppx;
         for part in [Part::Left, Part::Middle] {
-            let aim = part_point(&self.scene.things[index].solid, part);
-            let t = self.now_s();
+            let (aim, spots) = part_spots(self, index, &[part]);
             out(Line {
-                time_s: t,
+                time_s: self.now_s(),
                 text: format!(
                     "user: glances at the {:?} part of the {}",
                     part, self.scene.things[index].label
@@ -224,17 +289,21 @@ impl World {
                 .to_lowercase(),
             });
             let d = self.reaction_s();
-            self.look(aim, centre_px, d, out)?;
+            self.aim_head(&aim, rig::camera().intrinsics().ppx);
+            let eyes = spots.first().copied().unwrap_or(aim);
+            self.run_until(d, |_| eyes, |_, _| false, out)?;
         }
         Ok(())
     }
 
-    /// Dwells on `aim` (where the eyes are some seconds into the dwell) until a transition is chosen or an intent is refused; returns why
-    /// not, if no transition was chosen.
+    /// Dwells with the head turned to put `aim` at column `u_px`, the eyes moving over
+    /// `spots` (one per [`SPOT_S`]), until a transition is chosen or an intent is refused;
+    /// returns why not, if no transition was chosen.
     fn command(
         &mut self,
-        aim: impl Fn(&World, f64) -> Point3<Base>,
+        aim: Point3<Base>,
         u_px: f64,
+        spots: &[Point3<Base>],
         what: &str,
         out: &mut dyn FnMut(Line),
     ) -> Result<Option<String>, WorldError> {
@@ -243,31 +312,49 @@ impl World {
             text: format!("user: dwells on {what}"),
         });
         let start = self.now_s();
-        let first = aim(self, 0.0);
-        self.aim_head(&first, u_px);
+        self.aim_head(&aim, u_px);
+        let eyes = |w: &World| {
+            let k = ((w.now_s() - start) / SPOT_S) as usize;
+            spots.get(k % spots.len().max(1)).copied().unwrap_or(aim)
+        };
         let mut refused = None;
-        let chosen = self.run_until(
-            DWELL_LIMIT_S,
-            |w| aim(w, w.now_s() - start),
-            |_, events| {
-                events.iter().any(|e| match &e.kind {
-                    EventKind::TransitionChosen { .. } => true,
-                    EventKind::IntentIgnored { reason }
-                        if !matches!(reason, crate::engine::IgnoreReason::Busy) =>
-                    {
-                        refused = Some(format!("{reason:?}"));
-                        true
-                    }
-                    _ => false,
-                })
-            },
-            out,
-        )?;
+        let mut note = |events: &[crate::engine::Event]| {
+            events.iter().any(|e| match &e.kind {
+                EventKind::TransitionChosen { .. } => true,
+                EventKind::IntentIgnored { reason } if !matches!(reason, IgnoreReason::Busy) => {
+                    refused = Some(format!("{reason:?}"));
+                    false
+                }
+                _ => false,
+            })
+        };
+        let mut chosen = self.run_until(DWELL_LIMIT_S, eyes, |_, events| note(events), out)?;
+        if !chosen {
+            // Giving up: the user looks away at the bare table, where a late intent may
+            // still be taken.
+            let away = rest_point();
+            self.aim_head(&away, rig::camera().intrinsics().ppx);
+            let d = self.reaction_s();
+            chosen = self.run_until(d, |_| away, |_, events| note(events), out)?;
+        }
         Ok(match (chosen, refused) {
-            (_, Some(why)) => Some(why),
-            (true, None) => None,
+            (true, _) => None,
+            (false, Some(why)) => Some(why),
             (false, None) => Some("the dwell gave no intent".to_string()),
         })
+    }
+
+    /// Dwells on the right part of thing `index`, at spots in clear view.
+    fn command_object(
+        &mut self,
+        index: usize,
+        out: &mut dyn FnMut(Line),
+    ) -> Result<Option<String>, WorldError> {
+        let parts: Vec<Part> = RIGHT_SPOTS.iter().map(|f| Part::Right(*f)).collect();
+        let (aim, spots) = part_spots(self, index, &parts);
+        let what = format!("the right part of the {}", self.scene.things[index].label);
+        let ppx = rig::camera().intrinsics().ppx;
+        self.command(aim, ppx, &spots, &what, out)
     }
 
     /// Watches the cup (its middle part, which never commands) until the plan is done.
@@ -321,28 +408,21 @@ impl World {
         out: &mut dyn FnMut(Line),
     ) -> Result<Option<Failure>, WorldError> {
         let lead = self.reaction_s();
-        // A bare spot of the table between the grid and the user.
-        let centre = Point3::new(scene::GRID_CENTRE[0], scene::GRID_CENTRE[1] + 0.3, 0.0);
-        self.look(centre, rig::camera().intrinsics().ppx, lead, out)?;
+        self.look(rest_point(), rig::camera().intrinsics().ppx, lead, out)?;
         // Reach1 and grasp, with three attempts for the reach.
         let mut attempt = 0;
         loop {
             attempt += 1;
             self.inspect(0, out)?;
-            let ppx = rig::camera().intrinsics().ppx;
-            let refused = self.command(
-                |w, t| right_spot(w, 0, t),
-                ppx,
-                "the right part of the cup",
-                out,
-            )?;
+            let refused = self.command_object(0, out)?;
             let failure = match refused {
                 Some(why) => Some(Failure::NoCommand(why)),
                 None => {
                     let closes = self.hand_log.closes.len();
                     self.watch(out)?;
+                    // The reach is good if the hand ended by the cup, or held it anyway.
                     match self.hand_log.closes.get(closes) {
-                        Some(d) if *d <= 0.04 => None,
+                        Some(d) if *d <= 0.04 || self.scene.things[0].held => None,
                         Some(d) => Some(Failure::ReachMissed(*d)),
                         None => Some(Failure::NoCommand(
                             "the plan did not close the hand".to_string(),
@@ -372,13 +452,7 @@ impl World {
         let mut next_reach = Action::Reach2;
         if task == Task::PickPourPlace {
             self.inspect(1, out)?;
-            let ppx = rig::camera().intrinsics().ppx;
-            if let Some(why) = self.command(
-                |w, t| right_spot(w, 1, t),
-                ppx,
-                "the right part of the bowl",
-                out,
-            )? {
+            if let Some(why) = self.command_object(1, out)? {
                 actions.push((Action::Reach2, false));
                 return Ok(Some(Failure::NoCommand(why)));
             }
@@ -402,8 +476,7 @@ impl World {
             next_reach = Action::Reach3;
         }
         // Place into a random free box.
-        let target = self.free_box();
-        let aim = scene::box_centre(target);
+        let (target, aim) = self.place_target();
         out(Line {
             time_s: self.now_s(),
             text: format!("user: looks at box {} of the grid", target + 1),
@@ -411,8 +484,9 @@ impl World {
         let d = self.reaction_s();
         self.look(aim, rig::camera().intrinsics().ppx, d, out)?;
         if let Some(why) = self.command(
-            move |_, _| aim,
+            aim,
             PLACE_COLUMN_PX,
+            &[aim],
             "the target box (the table's intent region)",
             out,
         )? {
@@ -444,8 +518,9 @@ impl World {
         })
     }
 
-    /// A random grid box with no object in it.
-    fn free_box(&mut self) -> usize {
+    /// A random grid box with no object in it, among those with a spot in clear view if
+    /// any (as the experimenter would choose), and the spot the user looks at.
+    fn place_target(&mut self) -> (usize, Point3<Base>) {
         let taken: Vec<Option<usize>> = self
             .scene
             .things
@@ -455,11 +530,19 @@ impl World {
                 scene::box_of(c.x, c.y)
             })
             .collect();
-        let free: Vec<usize> = (0..9).filter(|b| !taken.contains(&Some(*b))).collect();
-        if free.is_empty() {
-            return 4;
+        let free: Vec<(usize, Point3<Base>, bool)> = (0..9)
+            .filter(|b| !taken.contains(&Some(*b)))
+            .map(|b| {
+                let (spot, clear) = box_spot(self, b);
+                (b, spot, clear)
+            })
+            .collect();
+        let clear: Vec<_> = free.iter().filter(|f| f.2).copied().collect();
+        let choice = if clear.is_empty() { free } else { clear };
+        if choice.is_empty() {
+            return (4, scene::box_centre(4));
         }
-        let i = self.rng().random_range(0..free.len());
-        free[i]
+        let i = self.rng().random_range(0..choice.len());
+        (choice[i].0, choice[i].1)
     }
 }
