@@ -5,8 +5,8 @@ use std::path::Path;
 
 use gazegrammar::eval::{gaze, tasks};
 use gazegrammar::perception::accuracy::Protocol;
-use gazegrammar::sim::Noise;
 use gazegrammar::sim::setup::load_assist;
+use gazegrammar::sim::{Action, Noise, Task};
 
 fn assist() -> (gazegrammar::machine::Machine, gazegrammar::catalog::Catalog) {
     load_assist(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap()
@@ -21,7 +21,7 @@ fn small_gaze(noise: Noise) -> gaze::GazeReport {
         seed: 1,
         noise,
     };
-    gaze::run(&experiment, &m, &c).unwrap()
+    gaze::run(&experiment, &m, &c, &mut |_, _| {}).unwrap()
 }
 
 #[test]
@@ -32,7 +32,6 @@ fn gaze_error_is_in_a_plausible_band() {
     let e = pinhole.euclidean_m.mean;
     assert!((0.001..0.05).contains(&e), "{e}");
     assert!(gaze::table(&report).contains("Euclidean"));
-    assert!(gaze::chart(&report).to_svg().starts_with("<svg"));
 }
 
 #[test]
@@ -56,5 +55,37 @@ fn without_noise_every_task_succeeds() {
     let report = tasks::run(&experiment, &m, &c, &mut |_, _| {}).unwrap();
     for t in &report.trials {
         assert!(t.outcome.success(), "{:?}", t.outcome);
+    }
+}
+
+#[test]
+fn with_default_noise_every_reach_succeeds_over_90_percent() {
+    let (m, c) = assist();
+    let experiment = tasks::TaskExperiment {
+        subjects: 3,
+        repeats: 4,
+        seed: 1,
+        noise: Noise::default(),
+    };
+    let report = tasks::run(&experiment, &m, &c, &mut |_, _| {}).unwrap();
+    let counts = report.counts();
+    for task in [Task::PickPlace, Task::PickPourPlace] {
+        for reach in [Action::Reach1, Action::Reach2, Action::Reach3] {
+            if !task.actions().contains(&reach) {
+                continue;
+            }
+            let (ok, n) = counts
+                .iter()
+                .filter(|((code, _), _)| *code == task.code())
+                .filter_map(|(_, row)| row.get(&reach))
+                .fold((0, 0), |(a, b), (o, m)| (a + o, b + m));
+            assert!(n > 0, "{task:?} {reach:?} was never attempted");
+            let rate = ok as f64 / n as f64;
+            assert!(
+                rate > 0.9,
+                "{task:?} {reach:?}: {ok}/{n}\n{}",
+                report.table()
+            );
+        }
     }
 }

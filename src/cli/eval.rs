@@ -1,10 +1,10 @@
 //! `gazegrammar eval gaze|tasks`: the paper's two experiments on the simulated scene.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use gazegrammar::eval::{gaze, tasks};
 use gazegrammar::sim::Noise;
@@ -97,7 +97,9 @@ pub fn run(args: &EvalArgs) -> ExitCode {
                 noise,
                 ..Default::default()
             };
-            let report = match gaze::run(&experiment, &machine, &catalog) {
+            let bar = Progress::new("targets");
+            let report = match gaze::run(&experiment, &machine, &catalog, &mut |d, n| bar.set(d, n))
+            {
                 Ok(r) => r,
                 Err(e) => return fail(&e),
             };
@@ -106,7 +108,7 @@ pub fn run(args: &EvalArgs) -> ExitCode {
                 Format::Json => json(&report),
                 Format::Csv => gaze::csv(&report),
             };
-            (text, gaze::chart(&report).to_svg())
+            (text, gaze::chart(&report))
         }
         Experiment::Tasks { subjects, repeats } => {
             let experiment = tasks::TaskExperiment {
@@ -115,35 +117,58 @@ pub fn run(args: &EvalArgs) -> ExitCode {
                 seed: args.seed,
                 noise,
             };
-            let show = std::io::stderr().is_terminal();
-            let mut progress = |done: usize, total: usize| {
-                if show {
-                    eprint!("\r{done}/{total} trials");
-                    if done == total {
-                        eprintln!();
-                    }
-                }
-            };
-            let report = match tasks::run(&experiment, &machine, &catalog, &mut progress) {
-                Ok(r) => r,
-                Err(e) => return fail(&e),
-            };
+            let bar = Progress::new("trials");
+            let report =
+                match tasks::run(&experiment, &machine, &catalog, &mut |d, n| bar.set(d, n)) {
+                    Ok(r) => r,
+                    Err(e) => return fail(&e),
+                };
             let text = match args.format {
                 Format::Table => report.table(),
                 Format::Json => json(&report),
                 Format::Csv => report.csv(),
             };
-            (text, report.chart().to_svg())
+            (text, report.chart())
         }
     };
     print!("{text}");
-    if let Some(path) = &args.svg
-        && let Err(e) = std::fs::write(path, svg)
-    {
-        eprintln!("error: {}: {e}", path.display());
-        return ExitCode::from(2);
+    if let Some(path) = &args.svg {
+        let written = svg
+            .to_svg()
+            .map_err(|e| e.to_string())
+            .and_then(|svg| std::fs::write(path, svg).map_err(|e| e.to_string()));
+        if let Err(e) = written {
+            eprintln!("error: {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
     }
     ExitCode::SUCCESS
+}
+
+/// A progress bar on stderr, drawn only when stderr is a terminal (indicatif hides it
+/// otherwise), cleared when done so that only the results remain.
+struct Progress(ProgressBar);
+
+impl Progress {
+    fn new(unit: &str) -> Self {
+        let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+        let template = format!("{{bar:40}} {{pos}}/{{len}} {unit}, {{elapsed}} (eta {{eta}})");
+        if let Ok(style) = ProgressStyle::with_template(&template) {
+            bar.set_style(style);
+        }
+        Progress(bar)
+    }
+
+    fn set(&self, done: usize, total: usize) {
+        self.0.set_length(total as u64);
+        self.0.set_position(done as u64);
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        self.0.finish_and_clear();
+    }
 }
 
 fn json(value: &impl serde::Serialize) -> String {

@@ -127,12 +127,14 @@ fn mean_sd(values: &[f64]) -> MeanSd {
 }
 
 /// Runs the experiment on `machine`/`catalog` (the grammar is not exercised: the user only
-/// looks at the targets).
+/// looks at the targets); `progress` is called after each target with (done, total).
 pub fn run(
     experiment: &GazeExperiment,
     machine: &Machine,
     catalog: &Catalog,
+    progress: &mut dyn FnMut(usize, usize),
 ) -> Result<GazeReport, WorldError> {
+    let total = experiment.subjects * experiment.targets;
     let methods = [Method::Pinhole, Method::PaperFov];
     let mut trials: [Vec<Trial>; 2] = [Vec::new(), Vec::new()];
     let mut simulated_s = 0.0;
@@ -203,6 +205,7 @@ pub fn run(
                 });
             }
             previous = c;
+            progress(trials[0].len(), total);
         }
         simulated_s += world.now_s();
     }
@@ -358,9 +361,11 @@ pub fn chart(report: &GazeReport) -> super::svg::Chart {
             let bars = report
                 .methods
                 .iter()
-                .map(|m| super::svg::Bar {
-                    value: m.per_subject_m[s].mean * 1000.0,
-                    error: m.per_subject_m[s].sd * 1000.0,
+                .map(|m| {
+                    Some(super::svg::Bar {
+                        value: m.per_subject_m[s].mean * 1000.0,
+                        error: m.per_subject_m[s].sd * 1000.0,
+                    })
                 })
                 .collect();
             (format!("S{}", s + 1), bars)

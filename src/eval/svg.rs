@@ -1,7 +1,5 @@
-//! A grouped bar chart with optional error bars, written as SVG text by hand (lighter than
-//! a plotting crate for two charts).
-
-use std::fmt::Write;
+//! A grouped bar chart with optional error bars (the figures of both experiments); drawn as
+//! SVG with `plotters` (feature `plots`).
 
 /// One bar: its value and the half-length of its error bar (0 for none).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,111 +19,138 @@ pub struct Chart {
     pub y_label: String,
     /// The series' names (legend), in bar order.
     pub series: Vec<String>,
-    /// Each group's name and bars (one per series).
-    pub groups: Vec<(String, Vec<Bar>)>,
+    /// Each group's name and bars, one per series (`None`: the series has no value there).
+    pub groups: Vec<(String, Vec<Option<Bar>>)>,
 }
 
-const COLOURS: [&str; 6] = [
-    "#4477aa", "#ee6677", "#228833", "#ccbb44", "#66ccee", "#aa3377",
-];
+/// Why a chart could not be drawn.
+#[cfg(feature = "plots")]
+#[derive(Debug, thiserror::Error)]
+#[error("drawing the chart: {0}")]
+pub struct ChartError(String);
 
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
+#[cfg(feature = "plots")]
+mod draw {
+    use plotters::prelude::*;
 
-impl Chart {
-    /// The SVG document.
-    pub fn to_svg(&self) -> String {
-        let (width, height, left, bottom, top) = (820.0, 420.0, 70.0, 60.0, 50.0);
-        let plot_h = height - bottom - top;
-        let plot_w = width - left - 20.0;
-        let max = self
-            .groups
-            .iter()
-            .flat_map(|(_, bars)| bars.iter().map(|b| b.value + b.error))
-            .fold(0.0_f64, f64::max)
-            .max(1e-9)
-            * 1.1;
-        let y = |v: f64| top + plot_h * (1.0 - v / max);
-        let mut s = String::new();
-        let _ = write!(
-            s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" font-family="sans-serif" font-size="12">"#
-        );
-        let _ = write!(
-            s,
-            r#"<rect width="{width}" height="{height}" fill="white"/>"#
-        );
-        let _ = write!(
-            s,
-            r#"<text x="{}" y="24" text-anchor="middle" font-size="15">{}</text>"#,
-            width / 2.0,
-            escape(&self.title)
-        );
-        for i in 0..=5 {
-            let v = max / 1.1 * f64::from(i) / 5.0;
-            let _ = write!(
-                s,
-                r##"<line x1="{left}" x2="{}" y1="{y:.1}" y2="{y:.1}" stroke="#dddddd"/><text x="{}" y="{:.1}" text-anchor="end">{v:.1}</text>"##,
-                left + plot_w,
-                left - 6.0,
-                y(v) + 4.0,
-                y = y(v)
-            );
+    use super::{Chart, ChartError};
+
+    /// The series' colours (Paul Tol's bright scheme, readable in print and by the
+    /// colour-blind).
+    pub const COLOURS: [RGBColor; 6] = [
+        RGBColor(0x44, 0x77, 0xaa),
+        RGBColor(0xee, 0x66, 0x77),
+        RGBColor(0x22, 0x88, 0x33),
+        RGBColor(0xcc, 0xbb, 0x44),
+        RGBColor(0x66, 0xcc, 0xee),
+        RGBColor(0xaa, 0x33, 0x77),
+    ];
+    /// The error bars' colour.
+    pub const ERROR_COLOUR: RGBColor = RGBColor(0x33, 0x33, 0x33);
+    const SIZE_PX: (u32, u32) = (820, 440);
+    /// The share of a group's width taken by its bars.
+    const GROUP_FILL: f64 = 0.8;
+
+    fn failed(e: impl std::fmt::Display) -> ChartError {
+        ChartError(e.to_string())
+    }
+
+    impl Chart {
+        /// The SVG document: one filled rectangle per bar, a dark grey line per error bar, a
+        /// legend with one swatch per series.
+        pub fn to_svg(&self) -> Result<String, ChartError> {
+            let mut svg = String::new();
+            self.draw(SVGBackend::with_string(&mut svg, SIZE_PX).into_drawing_area())?;
+            Ok(svg)
         }
-        let _ = write!(
-            s,
-            r#"<text transform="translate(18,{}) rotate(-90)" text-anchor="middle">{}</text>"#,
-            top + plot_h / 2.0,
-            escape(&self.y_label)
-        );
-        let group_w = plot_w / self.groups.len().max(1) as f64;
-        let bar_w = group_w * 0.8 / self.series.len().max(1) as f64;
-        for (g, (name, bars)) in self.groups.iter().enumerate() {
-            let x0 = left + group_w * g as f64 + group_w * 0.1;
-            for (k, bar) in bars.iter().enumerate() {
-                let x = x0 + bar_w * k as f64;
+
+        fn draw(
+            &self,
+            root: DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+        ) -> Result<(), ChartError> {
+            root.fill(&WHITE).map_err(failed)?;
+            let top = self
+                .groups
+                .iter()
+                .flat_map(|(_, bars)| bars.iter().flatten().map(|b| b.value + b.error))
+                .filter(|v| v.is_finite())
+                .fold(0.0_f64, f64::max)
+                .max(1e-9)
+                * 1.45;
+            let groups = self.groups.len().max(1) as f64;
+            let mut chart = ChartBuilder::on(&root)
+                .caption(&self.title, ("sans-serif", 18))
+                .margin(12)
+                .x_label_area_size(30)
+                .y_label_area_size(60)
+                .build_cartesian_2d(0.0..groups, 0.0..top)
+                .map_err(failed)?;
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .x_labels(0)
+                .y_desc(&self.y_label)
+                .draw()
+                .map_err(failed)?;
+            let width = GROUP_FILL / self.series.len().max(1) as f64;
+            for (k, name) in self.series.iter().enumerate() {
                 let colour = COLOURS[k % COLOURS.len()];
-                let _ = write!(
-                    s,
-                    r#"<rect x="{x:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="{colour}"/>"#,
-                    y(bar.value),
-                    bar_w * 0.9,
-                    (y(0.0) - y(bar.value)).max(0.0)
-                );
-                if bar.error > 0.0 {
-                    let cx = x + bar_w * 0.45;
-                    let _ = write!(
-                        s,
-                        r#"<line x1="{cx:.1}" x2="{cx:.1}" y1="{:.1}" y2="{:.1}" stroke="black"/>"#,
-                        y(bar.value + bar.error),
-                        y((bar.value - bar.error).max(0.0))
-                    );
-                }
+                let left = |g: usize| g as f64 + (1.0 - GROUP_FILL) / 2.0 + width * k as f64;
+                let bars = self.groups.iter().enumerate().filter_map(|(g, (_, bars))| {
+                    let bar = bars.get(k).copied().flatten()?;
+                    let x = left(g);
+                    Some(Rectangle::new(
+                        [
+                            (x + width * 0.05, 0.0),
+                            (x + width * 0.95, bar.value.max(0.0)),
+                        ],
+                        colour.filled(),
+                    ))
+                });
+                chart
+                    .draw_series(bars)
+                    .map_err(failed)?
+                    .label(name)
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled())
+                    });
+                let errors = self.groups.iter().enumerate().filter_map(|(g, (_, bars))| {
+                    let bar = bars.get(k).copied().flatten().filter(|b| b.error > 0.0)?;
+                    let x = left(g) + width / 2.0;
+                    Some(PathElement::new(
+                        [
+                            (x, (bar.value - bar.error).max(0.0)),
+                            (x, bar.value + bar.error),
+                        ],
+                        ERROR_COLOUR.stroke_width(2),
+                    ))
+                });
+                chart.draw_series(errors).map_err(failed)?;
             }
-            let _ = write!(
-                s,
-                r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-                x0 + group_w * 0.4,
-                top + plot_h + 18.0,
-                escape(name)
-            );
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()
+                .map_err(failed)?;
+            let style = ("sans-serif", 14).into_font().color(&BLACK);
+            for (g, (name, _)) in self.groups.iter().enumerate() {
+                let (x, y) = chart.backend_coord(&(g as f64 + 0.5, 0.0));
+                root.draw(&Text::new(
+                    name.clone(),
+                    (x, y + 8),
+                    style.pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Top,
+                    )),
+                ))
+                .map_err(failed)?;
+            }
+            root.present().map_err(failed)
         }
-        for (k, name) in self.series.iter().enumerate() {
-            let x = left + 110.0 * k as f64;
-            let colour = COLOURS[k % COLOURS.len()];
-            let _ = write!(
-                s,
-                r#"<rect x="{x}" y="{}" width="12" height="12" fill="{colour}"/><text x="{}" y="{}">{}</text>"#,
-                height - 26.0,
-                x + 16.0,
-                height - 16.0,
-                escape(name)
-            );
-        }
-        s.push_str("</svg>\n");
-        s
     }
 }
+
+#[cfg(feature = "plots")]
+pub use draw::{COLOURS, ERROR_COLOUR};

@@ -208,14 +208,10 @@ impl TaskReport {
                             .filter(|((c, _), _)| *c == task.code())
                             .filter_map(|(_, row)| row.get(a))
                             .fold((0, 0), |(x, y), (o, m)| (x + o, y + m));
-                        super::svg::Bar {
-                            value: if n == 0 {
-                                0.0
-                            } else {
-                                100.0 * ok as f64 / n as f64
-                            },
+                        (n > 0).then(|| super::svg::Bar {
+                            value: 100.0 * ok as f64 / n as f64,
                             error: 0.0,
-                        }
+                        })
                     })
                     .collect();
                 (task.code().to_string(), bars)

@@ -94,6 +94,16 @@ impl SimHead {
         }
     }
 
+    /// Where the camera is when the head does not sway, base frame, metres.
+    pub fn eye(&self) -> Vector3<f64> {
+        self.eye
+    }
+
+    /// Leans: the camera moves to `offset` from its nominal place (keeping its aim).
+    pub fn lean(&mut self, offset: Vector3<f64>) {
+        self.eye = Vector3::from(EYE_M) + offset;
+    }
+
     /// Turns the head to put `aim` at column `u_px`.
     pub fn aim(&mut self, aim: &Point3<Base>, u_px: f64) {
         self.rotation = look_at(&self.eye, &aim.coords, &camera(), u_px);

@@ -6,7 +6,7 @@
 use nalgebra::Vector3;
 
 use super::detector::outline_box;
-use super::rig::{self, EYE_M};
+use super::rig;
 use super::scene::Scene;
 use crate::perception::frames::{Base, Camera, Isometry, Point3};
 
@@ -15,10 +15,9 @@ pub const CLEAR_PX: f64 = 12.0;
 /// A ray that stops this short of a spot stops on something in front of it, metres.
 const HIDDEN_M: f64 = 0.01;
 
-/// The camera of the user's head turned to put `aim` at image column `u_px` (no sway).
-pub fn aimed_camera(aim: &Point3<Base>, u_px: f64) -> Isometry<Camera, Base> {
-    let eye = Vector3::from(EYE_M);
-    Isometry::from_parts(eye, rig::look_at(&eye, &aim.coords, &rig::camera(), u_px))
+/// The camera at `eye` turned to put `aim` at image column `u_px` (no sway).
+pub fn aimed_camera(eye: &Vector3<f64>, aim: &Point3<Base>, u_px: f64) -> Isometry<Camera, Base> {
+    Isometry::from_parts(*eye, rig::look_at(eye, &aim.coords, &rig::camera(), u_px))
 }
 
 /// How clearly the user sees `spot` on thing `target` (`None`: the table) from `camera`:

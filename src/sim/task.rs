@@ -8,7 +8,7 @@ use rand::RngExt;
 
 use super::narrate::Line;
 use super::rig::{self, EYE_M};
-use super::scene::{self, Solid};
+use super::scene::{self, Scene, Solid};
 use super::sight;
 use super::world::{World, WorldError, surface_distance};
 use crate::engine::{EventKind, IgnoreReason};
@@ -157,11 +157,11 @@ pub enum Part {
 /// fractions of the radius from the middle: one spot per [`SPOT_S`].
 const RIGHT_SPOTS: [f64; 5] = [0.7, 0.5, 0.6, 0.85, 0.45];
 /// The heights on an object the user looks at, as fractions of its height, best first.
-const HEIGHTS: [f64; 4] = [0.6, 0.4, 0.8, 0.25];
+const HEIGHTS: [f64; 5] = [0.6, 0.4, 0.8, 0.25, 0.95];
 /// How long the user keeps one spot, seconds.
 const SPOT_S: f64 = 0.8;
 /// Offsets of the spots of a grid box the user may look at, from its centre, metres.
-const BOX_SPOTS_M: [f64; 5] = [0.0, -0.025, 0.025, -0.045, 0.045];
+const BOX_SPOTS_M: [f64; 5] = [0.0, -0.015, 0.015, -0.03, 0.03];
 
 /// A point on the side of the solid facing the eye, `across` its radius from the middle
 /// (negative: to the left) and `up` its height from the bottom (fractions).
@@ -214,9 +214,34 @@ fn part_across(part: Part) -> Vec<f64> {
     }
 }
 
-/// Every spot of thing `index`'s part the user might look at, best first.
-fn part_candidates(world: &World, index: usize, parts: &[Part]) -> Vec<Point3<Base>> {
-    let solid = &world.scene.things[index].solid;
+/// A point on the top face of an upright cylinder, `across` its radius from the middle and
+/// `toward` the eye (negative: the far half), both as fractions of what fits.
+fn top_point(solid: &Solid, across: f64, toward: f64) -> Option<Point3<Base>> {
+    let Solid::Cylinder {
+        base,
+        radius_m,
+        height_m,
+    } = *solid
+    else {
+        return None;
+    };
+    let mut to_eye = Vector3::from(EYE_M) - base;
+    to_eye.z = 0.0;
+    let to_eye = to_eye.normalize();
+    let right = Vector3::z().cross(&to_eye);
+    let s = across * radius_m;
+    let chord = (radius_m * radius_m - s * s).max(0.0).sqrt() * 0.9;
+    let p = base + Vector3::new(0.0, 0.0, height_m) + right * s + to_eye * (toward * chord);
+    Some(Point3::from_vector(p))
+}
+
+/// How far toward the eye the user looks on a top face, fractions of the chord, best first.
+const TOP_TOWARD: [f64; 4] = [0.0, -0.5, 0.5, -0.85];
+
+/// Every spot of thing `index`'s part the user might look at, best first: on the side
+/// facing the user, then on the top face.
+fn part_candidates(scene: &Scene, index: usize, parts: &[Part]) -> Vec<Point3<Base>> {
+    let solid = &scene.things[index].solid;
     let mut spots = Vec::new();
     for up in HEIGHTS {
         for part in parts {
@@ -225,17 +250,47 @@ fn part_candidates(world: &World, index: usize, parts: &[Part]) -> Vec<Point3<Ba
             }
         }
     }
+    for toward in TOP_TOWARD {
+        for part in parts {
+            for across in part_across(*part) {
+                spots.extend(top_point(solid, across, toward));
+            }
+        }
+    }
     spots
 }
 
-/// The spots of thing `index`'s part the user can see clearly with the head aimed at the
-/// part; the head's aim point first.
-fn part_spots(world: &World, index: usize, parts: &[Part]) -> (Point3<Base>, Vec<Point3<Base>>) {
-    let aim = part_point(&world.scene.things[index].solid, parts[0]);
-    let camera = sight::aimed_camera(&aim, rig::camera().intrinsics().ppx);
-    let candidates = part_candidates(world, index, parts);
-    let (spots, _) = sight::clear_spots(&world.scene, Some(index), &candidates, |_| camera);
-    (aim, spots)
+/// Where the user may lean to see past something, from the nominal head place, metres:
+/// not at all, a little to either side or up, then further.
+const LEANS_M: [[f64; 3]; 7] = [
+    [0.0; 3],
+    [0.06, 0.0, 0.0],
+    [-0.06, 0.0, 0.0],
+    [0.0, 0.0, 0.06],
+    [0.12, 0.0, 0.0],
+    [-0.12, 0.0, 0.0],
+    [0.0, 0.0, 0.12],
+];
+
+/// How the user looks at a part of a thing: leaning (or not) so that some of it is in clear
+/// view, the head aimed at the part, the eyes on the clear spots.
+struct View {
+    lean: Vector3<f64>,
+    aim: Point3<Base>,
+    spots: Vec<Point3<Base>>,
+}
+
+/// The first lean from which thing `index`'s part has spots in clear view, if any.
+fn part_view(scene: &Scene, index: usize, parts: &[Part]) -> Option<View> {
+    let aim = part_point(&scene.things[index].solid, parts[0]);
+    let candidates = part_candidates(scene, index, parts);
+    LEANS_M.iter().find_map(|lean| {
+        let lean = Vector3::from(*lean);
+        let eye = Vector3::from(EYE_M) + lean;
+        let camera = sight::aimed_camera(&eye, &aim, rig::camera().intrinsics().ppx);
+        let (spots, clear) = sight::clear_spots(scene, Some(index), &candidates, |_| camera);
+        clear.then_some(View { lean, aim, spots })
+    })
 }
 
 /// The spot of grid box `target` the user looks at to place something there, with the head
@@ -255,8 +310,9 @@ fn box_spot(world: &World, target: usize) -> (Point3<Base>, bool) {
         let d = |p: &Point3<Base>| (p.x() - centre.x()).hypot(p.y() - centre.y());
         d(a).total_cmp(&d(b))
     });
+    let eye = world.eye();
     let (spots, clear) = sight::clear_spots(&world.scene, None, &candidates, |spot| {
-        sight::aimed_camera(spot, PLACE_COLUMN_PX)
+        sight::aimed_camera(&eye, spot, PLACE_COLUMN_PX)
     });
     (spots.first().copied().unwrap_or(centre), clear)
 }
@@ -276,10 +332,13 @@ impl World {
         Ok(())
     }
 
-    /// Glances at the left and middle parts of thing `index`, at spots in clear view.
-    fn inspect(&mut self, index: usize, out: &mut dyn FnMut(Line)) -> Result<(), WorldError> {
+    /// Glances at the left and middle parts of thing `index`, at spots in clear view
+    /// (leaning to see them if need be; a part the user cannot see clearly is not glanced at).
+    pub fn inspect(&mut self, index: usize, out: &mut dyn FnMut(Line)) -> Result<(), WorldError> {
         for part in [Part::Left, Part::Middle] {
-            let (aim, spots) = part_spots(self, index, &[part]);
+            let Some(view) = part_view(&self.scene, index, &[part]) else {
+                continue;
+            };
             out(Line {
                 time_s: self.now_s(),
                 text: format!(
@@ -289,9 +348,11 @@ impl World {
                 .to_lowercase(),
             });
             let d = self.reaction_s();
-            self.aim_head(&aim, rig::camera().intrinsics().ppx);
-            let eyes = spots.first().copied().unwrap_or(aim);
+            self.lean(view.lean);
+            self.aim_head(&view.aim, rig::camera().intrinsics().ppx);
+            let eyes = view.spots.first().copied().unwrap_or(view.aim);
             self.run_until(d, |_| eyes, |_, _| false, out)?;
+            self.lean(Vector3::zeros());
         }
         Ok(())
     }
@@ -351,10 +412,15 @@ impl World {
         out: &mut dyn FnMut(Line),
     ) -> Result<Option<String>, WorldError> {
         let parts: Vec<Part> = RIGHT_SPOTS.iter().map(|f| Part::Right(*f)).collect();
-        let (aim, spots) = part_spots(self, index, &parts);
         let what = format!("the right part of the {}", self.scene.things[index].label);
+        let Some(view) = part_view(&self.scene, index, &parts) else {
+            return Ok(Some(format!("{what} is not in clear view")));
+        };
         let ppx = rig::camera().intrinsics().ppx;
-        self.command(aim, ppx, &spots, &what, out)
+        self.lean(view.lean);
+        let refused = self.command(view.aim, ppx, &view.spots, &what, out);
+        self.lean(Vector3::zeros());
+        refused
     }
 
     /// Watches the cup (its middle part, which never commands) until the plan is done.
@@ -518,8 +584,29 @@ impl World {
         })
     }
 
-    /// A random grid box with no object in it, among those with a spot in clear view if
-    /// any (as the experimenter would choose), and the spot the user looks at.
+    /// Whether the cup, put down by a hand at `spot`, would have its right part in clear
+    /// view.
+    fn cup_seen_at(&self, spot: &Point3<Base>) -> bool {
+        let mut scene = self.scene.clone();
+        let c = spot.coords + self.held_offset();
+        let cup = &mut scene.things[0];
+        cup.held = false;
+        let at = cup.solid.centre();
+        let lowest = cup
+            .solid
+            .bounding_corners()
+            .iter()
+            .map(|p| p.z)
+            .fold(f64::INFINITY, f64::min);
+        cup.solid
+            .translate(Vector3::new(c.x - at.x, c.y - at.y, -lowest));
+        let parts: Vec<Part> = RIGHT_SPOTS.iter().map(|f| Part::Right(*f)).collect();
+        part_view(&scene, 0, &parts).is_some()
+    }
+
+    /// A random grid box with no object in it, among those with a spot in clear view where
+    /// the cup, put down, would be in clear view too, if any (as the experimenter would
+    /// choose); and the spot the user looks at.
     fn place_target(&mut self) -> (usize, Point3<Base>) {
         let taken: Vec<Option<usize>> = self
             .scene
@@ -534,7 +621,7 @@ impl World {
             .filter(|b| !taken.contains(&Some(*b)))
             .map(|b| {
                 let (spot, clear) = box_spot(self, b);
-                (b, spot, clear)
+                (b, spot, clear && self.cup_seen_at(&spot))
             })
             .collect();
         let clear: Vec<_> = free.iter().filter(|f| f.2).copied().collect();

@@ -253,6 +253,21 @@ impl World {
         &self.noise
     }
 
+    /// Where the user's camera is without sway, base frame, metres.
+    pub fn eye(&self) -> Vector3<f64> {
+        self.head.eye()
+    }
+
+    /// Where a held object's centre is relative to the palm, metres.
+    pub fn held_offset(&self) -> Vector3<f64> {
+        self.held_offset
+    }
+
+    /// The user leans, moving the head to `offset` from its nominal place.
+    pub fn lean(&mut self, offset: Vector3<f64>) {
+        self.head.lean(offset);
+    }
+
     /// Turns the head so `aim` appears at image column `u_px`.
     pub fn aim_head(&mut self, aim: &Point3<Base>, u_px: f64) {
         self.head.aim(aim, u_px);
