@@ -332,6 +332,20 @@ impl World {
         Ok(())
     }
 
+    /// Leans as `view` needs, saying so when the head moves.
+    fn lean_for(&mut self, view: &View, out: &mut dyn FnMut(Line)) {
+        if view.lean != Vector3::zeros() {
+            out(Line {
+                time_s: self.now_s(),
+                text: format!(
+                    "user: leans {:.0} cm to see past what is in front",
+                    view.lean.norm() * 100.0
+                ),
+            });
+        }
+        self.lean(view.lean);
+    }
+
     /// Glances at the left and middle parts of thing `index`, at spots in clear view
     /// (leaning to see them if need be; a part the user cannot see clearly is not glanced at).
     pub fn inspect(&mut self, index: usize, out: &mut dyn FnMut(Line)) -> Result<(), WorldError> {
@@ -348,7 +362,7 @@ impl World {
                 .to_lowercase(),
             });
             let d = self.reaction_s();
-            self.lean(view.lean);
+            self.lean_for(&view, out);
             self.aim_head(&view.aim, rig::camera().intrinsics().ppx);
             let eyes = view.spots.first().copied().unwrap_or(view.aim);
             self.run_until(d, |_| eyes, |_, _| false, out)?;
@@ -417,7 +431,7 @@ impl World {
             return Ok(Some(format!("{what} is not in clear view")));
         };
         let ppx = rig::camera().intrinsics().ppx;
-        self.lean(view.lean);
+        self.lean_for(&view, out);
         let refused = self.command(view.aim, ppx, &view.spots, &what, out);
         self.lean(Vector3::zeros());
         refused
