@@ -20,6 +20,8 @@ pub mod eval;
 pub mod grammar;
 pub mod machine;
 pub mod perception;
+#[cfg(feature = "ros2")]
+pub mod ros2;
 #[cfg(feature = "ros2msg")]
 pub mod ros2msg;
 pub mod session;

@@ -13,6 +13,8 @@ mod export;
 mod fmt;
 mod graph;
 mod input;
+#[cfg(feature = "ros2")]
+mod ros2;
 mod ursim;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
@@ -42,6 +44,10 @@ enum Command {
     Graph(graph::GraphArgs),
     /// Print the machine as a Promela model for the SPIN model checker.
     Export(export::ExportArgs),
+    /// Run as a ROS 2 node: gaze, depth, head pose, detections and glove state in; 3D gaze,
+    /// observations, events, state, markers and /tf out (feature `ros2`).
+    #[cfg(feature = "ros2")]
+    Ros2(ros2::Ros2Args),
 }
 
 /// Runs the parsed command.
@@ -55,5 +61,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Ursim(args) => ursim::run(args),
         Command::Graph(args) => graph::run(&args),
         Command::Export(args) => export::run(&args),
+        #[cfg(feature = "ros2")]
+        Command::Ros2(args) => ros2::run(&args),
     }
 }

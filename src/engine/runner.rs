@@ -143,6 +143,12 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         })
     }
 
+    /// The arm (without its safety layer) and the glove, ending the engine (to run another
+    /// machine on the same devices).
+    pub fn into_devices(self) -> (A, G) {
+        (self.arm.into_inner(), self.glove)
+    }
+
     /// The current state (while a plan runs: the state it started from).
     pub fn state(&self) -> StateId {
         self.state

@@ -304,3 +304,32 @@ impl RobotState {
     /// Faulted.
     pub const GLOVE_FAULT: u8 = 2;
 }
+
+/// A glove node's state: its status and sensors.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct GloveState {
+    /// When; frame `tool`.
+    pub header: Header,
+    /// [`GloveState::STILL`], ...
+    pub status: u8,
+    /// The sensors.
+    pub reading: GloveReading,
+}
+message!(
+    GloveState,
+    "gazegrammar_msgs" / "GloveState",
+    "std_msgs" / "Header",
+    "builtin_interfaces" / "Time",
+    "gazegrammar_msgs" / "GloveReading"
+);
+
+impl GloveState {
+    /// The fingers are not moving.
+    pub const STILL: u8 = 0;
+    /// The fingers are closing or opening.
+    pub const MOVING: u8 = 1;
+    /// A motor or tendon fault.
+    pub const FAULT_ACTUATOR: u8 = 2;
+    /// The glove node lost its glove.
+    pub const FAULT_CONNECTION_LOST: u8 = 3;
+}

@@ -38,3 +38,28 @@ pub struct ColorRGBA {
     pub a: f32,
 }
 message!(ColorRGBA, "std_msgs" / "ColorRGBA");
+
+/// A boolean (`std_msgs/Bool`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Bool {
+    /// The value.
+    pub data: bool,
+}
+message!(Bool, "std_msgs" / "Bool");
+
+/// A string (`std_msgs/String`).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StringMsg {
+    /// The value.
+    pub data: String,
+}
+message!(StringMsg, "std_msgs" / "String");
+
+/// No data (`std_msgs/Empty`); CDR carries one placeholder byte, as ROS 2's generated types
+/// do.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Empty {
+    /// ROS 2's placeholder member of an empty message.
+    pub structure_needs_at_least_one_field: u8,
+}
+message!(Empty, "std_msgs" / "Empty");

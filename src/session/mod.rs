@@ -68,6 +68,12 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
         &self.observer
     }
 
+    /// The engine and the recorder, ending the session (to run another machine on the same
+    /// devices).
+    pub fn into_parts(self) -> (Engine<A, G>, R) {
+        (self.engine, self.recorder)
+    }
+
     /// The recorder.
     pub fn recorder(&self) -> &R {
         &self.recorder

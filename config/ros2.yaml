@@ -1,0 +1,76 @@
+# gazegrammar as a ROS 2 node: `gazegrammar ros2 --config config/ros2.yaml`.
+# Paths are relative to this file. Topic names starting with `~/` are in the node's own
+# namespace (`/gazegrammar/...`). QoS per topic: reliability (reliable | best_effort),
+# durability (volatile | transient_local), depth (keep-last history).
+
+node: {name: gazegrammar, namespace: /}
+
+dds:
+  domain_id: 0
+  # DDS uses only interfaces with these addresses (discovery, multicast, advertised
+  # locators). Loopback only by default; on a lab network add that interface's address.
+  networks: [127.0.0.1]
+
+grammar:
+  grammar: ../grammars/assist.grammar
+  objects: ../objects.yaml
+  actions: ../actions
+
+topics:
+  gaze: {name: /gaze, reliability: best_effort, depth: 5}
+  depth: {name: /camera/depth/image_rect_raw, reliability: best_effort, depth: 5}
+  camera_info: {name: /camera/depth/camera_info, reliability: best_effort, depth: 5}
+  head_pose: {name: /head/pose, reliability: best_effort, depth: 5}
+  detections: {name: /detections}
+  glove_state: {name: /glove/state}
+  reset: {name: ~/reset}
+  pause: {name: ~/pause}
+  reload: {name: ~/reload}
+  emergency_stop: {name: ~/emergency_stop}
+  gaze_point: {name: ~/gaze_point}
+  observation: {name: ~/observation}
+  intent: {name: ~/intent}
+  state: {name: ~/state, durability: transient_local, depth: 1}
+  events: {name: ~/events, depth: 100}
+  markers: {name: ~/markers}
+  tf: {name: /tf}
+  glove_command: {name: /glove/command}
+
+frames: {base: base, world: world, head: head}
+
+# The fixed transforms of the set-up (here: the simulated set-up of `gazegrammar demo`).
+rig:
+  camera_to_head: {translation_m: [0.0, -0.035, 0.015], rotation_xyzw: [0, 0, 0, 1]}
+  world_to_base:
+    translation_m: [-0.4, 1.2, -0.75]
+    rotation_xyzw: [0, 0, -0.7071067811865476, 0.7071067811865476]
+
+depth: {window_px: 5, min_m: 0.1, max_m: 5.0}
+
+# No new plans while the newest input is older than this at a gaze sample, milliseconds.
+staleness_ms: {head_pose: 100, detections: 500, glove: 250}
+
+grasp_calibration:
+  closed_tension_n: 2.0
+  closed_voltage_v: 0.8
+  holding_force_n: 1.0
+  hysteresis: 0.2
+
+engine:
+  workspace: {min_m: [0.2, -0.6, 0.05], max_m: [1.0, 0.6, 0.8]}
+  keep_outs:
+    - {name: "user's body", min_m: [0.3, 0.45, -0.5], max_m: [0.9, 1.2, 1.5]}
+  max_speed_m_s: 0.5
+  max_acceleration_m_s2: 2.0
+  max_angular_speed_rad_s: 1.5
+  max_angular_acceleration_rad_s2: 4.0
+  grasp_offset_m: [0.0, 0.0, -0.12]
+  linear_acceleration_m_s2: 1.0
+  angular_acceleration_rad_s2: 2.0
+  step_timeout_margin_s: 2.0
+  position_tolerance_m: 0.001
+  angle_tolerance_rad: 0.001
+
+# arm: sim (the in-process UR10 twin); glove: sim | topics (commands on
+# topics.glove_command, state from topics.glove_state).
+devices: {arm: sim, glove: topics}

@@ -1,0 +1,591 @@
+//! The node without DDS: ROS messages in, ROS messages out, around one [`Session`]. Every
+//! time it uses is a message stamp (a gaze sample's stamp is the session clock; control
+//! messages act at the newest stamp seen), so the same messages give the same outputs.
+//!
+//! The session is built when the first camera info arrives (its intrinsics make the gaze
+//! rig). Each gaze sample gives its 3D gaze point at once, then — while the [`Gate`] is open
+//! — its observation goes to the engine, then a control tick polls the devices.
+
+use crate::catalog::Catalog;
+use crate::drivers::sim::{SimArm, SimArmConfig, SimGlove, SimGloveConfig};
+use crate::engine::{Arm, Engine, Event, EventKind, Glove, GloveError, GloveStatus, Input};
+use crate::machine::{Machine, StateId};
+use crate::perception::camera::Method;
+use crate::perception::depth::DepthWindow;
+use crate::perception::detections::{DetectionFrame, LabelMap};
+use crate::perception::eyetracker::GazeSample;
+use crate::perception::frames::{Base, Point3};
+use crate::perception::gaze3d::GazeRig;
+use crate::perception::grasp::GloveReading;
+use crate::perception::grasp_classifier::GraspClassifier;
+use crate::perception::head_pose::{HeadTrack, PoseLimits, PoseSample};
+use crate::perception::observer::Observer;
+use crate::ros2msg::convert::engine::{Devices, engine_event, robot_state};
+use crate::ros2msg::convert::perception::{gaze_point, observation};
+use crate::ros2msg::gazegrammar_msgs as gg;
+use crate::ros2msg::geometry_msgs::{PointStamped, PoseStamped};
+use crate::ros2msg::sensor_msgs::{CameraInfo, Image};
+use crate::ros2msg::std_msgs::Header;
+use crate::ros2msg::tf2_msgs::TFMessage;
+use crate::ros2msg::vision_msgs::Detection2DArray;
+use crate::ros2msg::visualization_msgs::MarkerArray;
+use crate::session::{DepthRoi, NoRecorder, Recorder, Session};
+
+use super::check::{Checked, check};
+use super::config::{GloveDriver, NodeConfig};
+use super::error::NodeError;
+use super::gate::Gate;
+use super::glove::{TopicGlove, TopicGloveHandle};
+use super::inputs::{camera_model, depth_roi};
+use super::viz;
+
+/// The glove the node drives: the in-process twin or the glove node behind topics.
+#[derive(Debug)]
+pub enum NodeGlove {
+    /// `drivers::sim`.
+    Sim(Box<SimGlove>),
+    /// Over ROS topics.
+    Topic(TopicGlove),
+}
+
+impl NodeGlove {
+    fn inner(&self) -> &dyn Glove {
+        match self {
+            NodeGlove::Sim(g) => g.as_ref(),
+            NodeGlove::Topic(g) => g,
+        }
+    }
+    fn inner_mut(&mut self) -> &mut dyn Glove {
+        match self {
+            NodeGlove::Sim(g) => g.as_mut(),
+            NodeGlove::Topic(g) => g,
+        }
+    }
+}
+
+impl Glove for NodeGlove {
+    fn close(&mut self, now_s: f64, force: f64) -> Result<(), GloveError> {
+        self.inner_mut().close(now_s, force)
+    }
+    fn open(&mut self, now_s: f64) -> Result<(), GloveError> {
+        self.inner_mut().open(now_s)
+    }
+    fn poll(&mut self, now_s: f64) -> Result<GloveStatus, GloveError> {
+        self.inner_mut().poll(now_s)
+    }
+    fn reading(&self) -> GloveReading {
+        self.inner().reading()
+    }
+    fn status(&self) -> GloveStatus {
+        self.inner().status()
+    }
+}
+
+/// One message the node publishes, by topic.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Output {
+    /// On `gaze_point`.
+    GazePoint(PointStamped),
+    /// On `observation`.
+    Observation(gg::Observation),
+    /// On `intent`.
+    Intent(gg::Observation),
+    /// On `state`.
+    State(gg::RobotState),
+    /// On `events`.
+    Event(gg::EngineEvent),
+    /// On `markers`.
+    Markers(MarkerArray),
+    /// On `tf`.
+    Tf(TFMessage),
+    /// On `glove_command`.
+    GloveCommand(gg::ActionCommand),
+}
+
+type NodeSession<R> = Session<SimArm, NodeGlove, R>;
+
+/// The parts a session is built from once the camera is known.
+struct Parts<R> {
+    arm: SimArm,
+    glove: NodeGlove,
+    recorder: R,
+}
+
+/// The node's logic.
+pub struct Bridge<R: Recorder = NoRecorder> {
+    config: NodeConfig,
+    catalog: Catalog,
+    machine: Option<Machine>,
+    parts: Option<Parts<R>>,
+    session: Option<NodeSession<R>>,
+    glove: Option<TopicGloveHandle>,
+    rig: Option<GazeRig>,
+    camera_info: Option<CameraInfo>,
+    depth: Option<DepthRoi>,
+    head: Option<PoseSample>,
+    gate: Gate,
+    now_s: f64,
+    published: Option<(StateId, crate::engine::ArmStatus, GloveStatus)>,
+}
+
+impl<R: Recorder> Bridge<R> {
+    /// A bridge running the checked grammar of `config` (refused if it fails the check),
+    /// recording to `recorder`.
+    pub fn new(config: NodeConfig, recorder: R) -> Result<Self, NodeError> {
+        let Checked {
+            machine, catalog, ..
+        } = check(&config.grammar, config.deny_warnings).map_err(NodeError::Grammar)?;
+        let (glove, handle) = match config.devices.glove {
+            GloveDriver::Sim => (
+                NodeGlove::Sim(Box::new(SimGlove::new(SimGloveConfig::default()))),
+                None,
+            ),
+            GloveDriver::Topics => {
+                let (glove, handle) = TopicGlove::new();
+                (NodeGlove::Topic(glove), Some(handle))
+            }
+        };
+        let gate = Gate::new(&config.staleness_ms, handle.is_some());
+        Ok(Bridge {
+            parts: Some(Parts {
+                arm: SimArm::new(SimArmConfig::default()),
+                glove,
+                recorder,
+            }),
+            config,
+            catalog,
+            machine: Some(machine),
+            session: None,
+            glove: handle,
+            rig: None,
+            camera_info: None,
+            depth: None,
+            head: None,
+            gate,
+            now_s: f64::NEG_INFINITY,
+            published: None,
+        })
+    }
+
+    /// The session, once the camera is known.
+    pub fn session(&self) -> Option<&NodeSession<R>> {
+        self.session.as_ref()
+    }
+
+    /// The machine that runs.
+    pub fn machine(&self) -> Option<&Machine> {
+        self.session
+            .as_ref()
+            .map(|s| s.engine().machine())
+            .or(self.machine.as_ref())
+    }
+
+    fn advance(&mut self, time_s: f64) {
+        if time_s.is_finite() && time_s > self.now_s {
+            self.now_s = time_s;
+        }
+    }
+
+    /// A node notice on the event topic (`kind` like the engine's event kinds).
+    fn notice(&self, kind: &str, text: String, out: &mut Vec<Output>) {
+        let state = match (&self.session, self.machine()) {
+            (Some(s), _) => crate::ros2msg::convert::engine::state_name(
+                s.engine().machine(),
+                s.engine().state(),
+            ),
+            (None, Some(m)) => crate::ros2msg::convert::engine::state_name(m, m.initial),
+            (None, None) => String::new(),
+        };
+        let time_s = if self.now_s.is_finite() {
+            self.now_s
+        } else {
+            0.0
+        };
+        out.push(Output::Event(gg::EngineEvent {
+            header: Header::at(time_s, &self.config.frames.base),
+            kind: kind.to_string(),
+            state,
+            detail: text.clone(),
+            text,
+        }));
+    }
+
+    /// A camera info: the first one builds the session; later ones place depth images.
+    pub fn on_camera_info(&mut self, info: CameraInfo, out: &mut Vec<Output>) {
+        if self.session.is_none() {
+            match self.build_session(&info) {
+                Ok(()) => self.notice(
+                    "Started",
+                    format!("camera {}×{} known; running", info.width, info.height),
+                    out,
+                ),
+                Err(e) => {
+                    self.notice("InputRefused", e, out);
+                    return;
+                }
+            }
+        }
+        self.camera_info = Some(info);
+    }
+
+    fn build_session(&mut self, info: &CameraInfo) -> Result<(), String> {
+        let camera = camera_model(info).map_err(|e| e.to_string())?;
+        let (Some(machine), Some(parts)) = (self.machine.take(), self.parts.take()) else {
+            return Err("no machine to run".to_string());
+        };
+        let rig = GazeRig {
+            camera,
+            method: Method::Pinhole,
+            camera_to_head: self
+                .config
+                .rig
+                .camera_to_head()
+                .map_err(|e| e.to_string())?,
+            world_to_base: self.config.rig.world_to_base().map_err(|e| e.to_string())?,
+        };
+        let session = self.session_from(machine, rig, parts)?;
+        self.session = Some(session);
+        self.rig = Some(rig);
+        Ok(())
+    }
+
+    fn session_from(
+        &self,
+        machine: Machine,
+        rig: GazeRig,
+        parts: Parts<R>,
+    ) -> Result<NodeSession<R>, String> {
+        let engine = Engine::new(
+            machine,
+            self.catalog.clone(),
+            self.config.engine.engine_config(),
+            parts.arm,
+            parts.glove,
+        )
+        .map_err(|e| format!("engine: {e:?}"))?;
+        let labels = LabelMap::from_objects(&self.catalog.objects).map_err(|e| format!("{e:?}"))?;
+        let observer = Observer::new(&self.config.gaze, labels).map_err(|e| e.to_string())?;
+        let window: DepthWindow = self.config.depth.window().map_err(|e| e.to_string())?;
+        Ok(Session::new(
+            observer,
+            rig,
+            HeadTrack::new(PoseLimits::default()),
+            window,
+            GraspClassifier::new(self.config.grasp_calibration),
+            engine,
+            parts.recorder,
+        ))
+    }
+
+    /// A depth image, placed by the newest camera info.
+    pub fn on_depth(&mut self, image: &Image, out: &mut Vec<Output>) {
+        let Some(info) = &self.camera_info else {
+            self.notice(
+                "InputRefused",
+                "depth image before any camera_info".into(),
+                out,
+            );
+            return;
+        };
+        match depth_roi(image, info) {
+            Ok(roi) => self.depth = Some(roi),
+            Err(e) => self.notice("InputRefused", e.to_string(), out),
+        }
+    }
+
+    /// A head pose (world frame).
+    pub fn on_head_pose(&mut self, pose: &PoseStamped, out: &mut Vec<Output>) {
+        let sample = PoseSample::from(pose);
+        let Some(session) = &mut self.session else {
+            return;
+        };
+        match session.on_head_pose(sample) {
+            Ok(()) => {
+                self.gate.head_pose(sample.time_s);
+                self.head = Some(sample);
+            }
+            Err(e) => self.notice("InputRefused", format!("head pose: {e}"), out),
+        }
+    }
+
+    /// A detector frame.
+    pub fn on_detections(&mut self, array: &Detection2DArray, out: &mut Vec<Output>) {
+        let frame = match DetectionFrame::try_from(array) {
+            Ok(f) => f,
+            Err(e) => return self.notice("InputRefused", format!("detections: {e}"), out),
+        };
+        let Some(session) = &mut self.session else {
+            return;
+        };
+        match session.on_detections(&frame) {
+            Ok(_) => self.gate.detections(frame.time_s),
+            Err(e) => self.notice("InputRefused", format!("detections: {e}"), out),
+        }
+    }
+
+    /// A glove node's state (used when the glove is driven through topics).
+    pub fn on_glove_state(&mut self, state: &gg::GloveState, out: &mut Vec<Output>) {
+        let Some(handle) = &self.glove else {
+            return;
+        };
+        match handle.receive(state) {
+            Ok(time_s) => self.gate.glove(time_s),
+            Err(e) => self.notice("InputRefused", e.to_string(), out),
+        }
+    }
+
+    /// A gaze sample: its 3D gaze point, then (gate open) its observation and the engine's
+    /// events, then a control tick.
+    pub fn on_gaze(&mut self, message: &gg::GazeSample, out: &mut Vec<Output>) {
+        let sample = GazeSample::from(message);
+        if !sample.is_well_formed() {
+            return self.notice("InputRefused", format!("gaze sample: {sample:?}"), out);
+        }
+        if self.session.is_none() {
+            return;
+        }
+        let Some(depth) = self.depth.take() else {
+            return self.notice("InputRefused", "gaze sample before any depth".into(), out);
+        };
+        self.advance(sample.time_s);
+        let (shut, news) = self.gate.update(sample.time_s);
+        if let Some(news) = news {
+            if news.is_open() {
+                self.notice("InputsFresh", "new plans may start".into(), out);
+            } else {
+                self.notice(
+                    "PlansHeld",
+                    format!("no new plans: {}", news.describe()),
+                    out,
+                );
+            }
+        }
+        let Some(session) = &mut self.session else {
+            return;
+        };
+        let point = session.gaze_point(&sample, &depth).ok();
+        if let Some(p) = &point {
+            out.push(Output::GazePoint(with_frame(
+                gaze_point(sample.time_s, p),
+                &self.config.frames.base,
+            )));
+        }
+        let mut events = Vec::new();
+        if shut.is_open() {
+            match session.on_gaze(&sample, &depth, &mut events) {
+                Ok(o) => {
+                    let m = observation(&o, &self.catalog.objects);
+                    if o.intent {
+                        out.push(Output::Intent(m.clone()));
+                    }
+                    out.push(Output::Observation(m));
+                }
+                Err(e) => self.notice_input(e, out),
+            }
+        }
+        self.depth = Some(depth);
+        if let Err(e) = self.session_mut().tick(sample.time_s, &mut events) {
+            self.notice_input(e, out);
+        }
+        self.after(sample.time_s, &events, point.as_ref(), out);
+    }
+
+    fn session_mut(&mut self) -> &mut NodeSession<R> {
+        match &mut self.session {
+            Some(s) => s,
+            None => unreachable!("only called with a session"),
+        }
+    }
+
+    fn notice_input(&self, e: crate::engine::InputError, out: &mut Vec<Output>) {
+        self.notice("InputRefused", format!("engine: {e}"), out);
+    }
+
+    /// Events, state, glove commands, markers and tf after the engine ran at `time_s`.
+    fn after(
+        &mut self,
+        time_s: f64,
+        events: &[Event],
+        point: Option<&Point3<Base>>,
+        out: &mut Vec<Output>,
+    ) {
+        let Some(session) = &self.session else {
+            return;
+        };
+        let engine = session.engine();
+        let machine = engine.machine();
+        for event in events {
+            let state = match &event.kind {
+                EventKind::PlanFinished { state, .. } | EventKind::Entered { state } => *state,
+                _ => engine.state(),
+            };
+            out.push(Output::Event(engine_event(event, machine, state)));
+        }
+        if let Some(handle) = &self.glove {
+            for command in handle.take_commands() {
+                out.push(Output::GloveCommand(
+                    command.message(&self.config.frames.base),
+                ));
+            }
+        }
+        let arm = engine.arm();
+        let glove = engine.glove();
+        let now = (engine.state(), arm.status(), glove.status());
+        if self.published != Some(now) {
+            self.published = Some(now);
+            let devices = Devices {
+                tool: arm.pose(),
+                arm: arm.status(),
+                glove: glove.status(),
+                reading: glove.reading(),
+            };
+            let mut state = robot_state(time_s, &devices, machine, engine.state());
+            state.header.frame_id = self.config.frames.base.clone();
+            out.push(Output::State(state));
+        }
+        let frames = &self.config.frames;
+        out.push(Output::Markers(viz::markers(
+            time_s,
+            frames,
+            point,
+            &arm.pose(),
+            &crate::ros2msg::convert::engine::state_name(machine, engine.state()),
+        )));
+        if let Ok(world_to_base) = self.config.rig.world_to_base() {
+            out.push(Output::Tf(viz::tf(
+                time_s,
+                frames,
+                &world_to_base,
+                self.head.as_ref(),
+                &arm.pose(),
+            )));
+        }
+    }
+
+    /// Reset after an emergency stop or a fault, at the newest stamp.
+    pub fn on_reset(&mut self, out: &mut Vec<Output>) {
+        self.control(Input::Reset { time_s: self.now_s }, out);
+    }
+
+    /// The emergency stop, at the newest stamp.
+    pub fn on_emergency_stop(&mut self, out: &mut Vec<Output>) {
+        self.control(Input::EmergencyStop { time_s: self.now_s }, out);
+    }
+
+    fn control(&mut self, input: Input, out: &mut Vec<Output>) {
+        let Some(session) = &mut self.session else {
+            return self.notice("InputRefused", "not running yet".into(), out);
+        };
+        if !self.now_s.is_finite() {
+            return self.notice("InputRefused", "no stamped input yet".into(), out);
+        }
+        let mut events = Vec::new();
+        match session.handle(&input, &mut events) {
+            Ok(()) => self.after(self.now_s, &events, None, out),
+            Err(e) => self.notice_input(e, out),
+        }
+    }
+
+    /// Pauses (`true`) or resumes new plans.
+    pub fn on_pause(&mut self, paused: bool, out: &mut Vec<Output>) {
+        self.gate.set_paused(paused);
+        let (kind, text) = if paused {
+            ("Paused", "paused by the operator: no new plans")
+        } else {
+            ("Resumed", "resumed by the operator")
+        };
+        self.notice(kind, text.to_string(), out);
+    }
+
+    /// Reloads the grammar (at `path`, or the configured one when empty): checked first; a
+    /// grammar that fails the check, or a reload while a plan runs, is refused and the
+    /// running grammar stays.
+    pub fn on_reload(&mut self, path: &str, out: &mut Vec<Output>) {
+        let mut files = self.config.grammar.clone();
+        if !path.is_empty() {
+            files.grammar = path.into();
+        }
+        let checked = match check(&files, self.config.deny_warnings) {
+            Ok(c) => c,
+            Err(diagnostics) => {
+                return self.notice(
+                    "ReloadRefused",
+                    format!(
+                        "{} fails the check; the running grammar stays\n{diagnostics}",
+                        files.grammar.display()
+                    ),
+                    out,
+                );
+            }
+        };
+        if self.session.as_ref().is_some_and(|s| s.engine().is_busy()) {
+            return self.notice(
+                "ReloadRefused",
+                "a plan is running; the running grammar stays".into(),
+                out,
+            );
+        }
+        let result = match self.session.take() {
+            None => {
+                self.machine = Some(checked.machine);
+                self.catalog = checked.catalog;
+                Ok(())
+            }
+            Some(session) => self.swap(session, checked),
+        };
+        match result {
+            Ok(()) => {
+                self.config.grammar = files;
+                self.published = None;
+                self.notice(
+                    "Reloaded",
+                    format!("running {}", self.config.grammar.grammar.display()),
+                    out,
+                );
+            }
+            Err(e) => self.notice("ReloadRefused", e, out),
+        }
+    }
+
+    /// Runs `checked` on the devices of `session`, or keeps `session` if the engine would
+    /// refuse the new machine (tried first on throwaway twins).
+    fn swap(&mut self, session: NodeSession<R>, checked: Checked) -> Result<(), String> {
+        let trial = Engine::new(
+            checked.machine.clone(),
+            checked.catalog.clone(),
+            self.config.engine.engine_config(),
+            SimArm::new(SimArmConfig::default()),
+            SimGlove::new(SimGloveConfig::default()),
+        )
+        .map_err(|e| format!("engine: {e:?}"))
+        .and_then(|_| {
+            LabelMap::from_objects(&checked.catalog.objects).map_err(|e| format!("{e:?}"))
+        });
+        let Some(rig) = self.rig else {
+            return Err("no gaze rig".to_string());
+        };
+        if let Err(e) = trial {
+            self.session = Some(session);
+            return Err(format!("{e}; the running grammar stays"));
+        }
+        let (engine, recorder) = session.into_parts();
+        let (arm, glove) = engine.into_devices();
+        self.catalog = checked.catalog;
+        let session = self.session_from(
+            checked.machine,
+            rig,
+            Parts {
+                arm,
+                glove,
+                recorder,
+            },
+        )?;
+        self.session = Some(session);
+        Ok(())
+    }
+}
+
+fn with_frame(mut point: PointStamped, frame: &str) -> PointStamped {
+    point.header.frame_id = frame.to_string();
+    point
+}

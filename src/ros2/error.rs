@@ -1,0 +1,22 @@
+//! Why the node cannot start or go on.
+
+use thiserror::Error;
+
+use super::config::ConfigError;
+
+/// A node error.
+#[derive(Debug, Error)]
+pub enum NodeError {
+    /// The configuration file is unusable.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The grammar or catalogue failed the check; the text is the rendered diagnostics.
+    #[error("{0}")]
+    Grammar(String),
+    /// The engine refused its configuration or machine.
+    #[error("engine: {0}")]
+    Engine(String),
+    /// DDS could not create the participant, a topic, a reader or a writer.
+    #[error("dds: {0}")]
+    Dds(String),
+}
