@@ -348,6 +348,17 @@ fn pick_and_place_over_dds_with_cyclone_on_loopback_only() {
     let mut recorded = record_pick_and_place();
     let (config, topics) = node_config(&dir);
     recorded.stream["topics"] = topics;
+    // Operator controls during the first second: pause and resume, and a reload of a grammar
+    // that fails the check (refused; the running grammar goes on to do the task).
+    let bad = dir.join("broken.grammar");
+    std::fs::write(
+        &bad,
+        "grammar broken\nstate idle = grip open, holds nothing\ninitial nowhere\n",
+    )
+    .unwrap();
+    let steps = recorded.stream["steps"].as_array_mut().unwrap();
+    steps[10]["controls"] = json!([{"pause": true}]);
+    steps[14]["controls"] = json!([{"pause": false}, {"reload": bad.display().to_string()}]);
     let stream_path = dir.join("stream.json");
     std::fs::write(&stream_path, recorded.stream.to_string()).unwrap();
     let result_path = dir.join("result.json");
@@ -417,17 +428,34 @@ fn check_gaze_points(recorded: &Recorded, result: &Value) {
             )
         })
         .collect();
-    assert_eq!(
+    // The first sample may lack a point: its head pose's stamp is rounded to the nanosecond
+    // and can fall after the sample.
+    let reference = &recorded.gaze_points;
+    assert!(
+        received.len() + 1 >= reference.len() && received.len() <= reference.len(),
+        "one 3D gaze point per gaze sample with depth: {} of {}",
         received.len(),
-        recorded.gaze_points.len(),
-        "one 3D gaze point per gaze sample with depth"
+        reference.len()
     );
-    for ((t, p), (rt, rp)) in received.iter().zip(&recorded.gaze_points) {
+    let offset = reference.len() - received.len();
+    for ((t, p), (rt, rp)) in received.iter().zip(&reference[offset..]) {
         assert!((t - rt).abs() < 1e-6, "stamp {t} vs {rt}");
         let d = (0..3).map(|i| (p[i] - rp[i]).powi(2)).sum::<f64>().sqrt();
         assert!(d < 1e-6, "gaze point at {t}: {p:?} vs in-process {rp:?}");
     }
 }
+
+/// The node's own notices on the event topic.
+const NOTICES: [&str; 8] = [
+    "Started",
+    "PlansHeld",
+    "InputsFresh",
+    "Paused",
+    "Resumed",
+    "ReloadRefused",
+    "Reloaded",
+    "InputRefused",
+];
 
 fn check_events(recorded: &Recorded, result: &Value) {
     let machine = recorded.world.machine();
@@ -456,12 +484,7 @@ fn check_events(recorded: &Recorded, result: &Value) {
     // The node's engine events are the in-process session's, kind by kind and stamp by stamp.
     let engine_events: Vec<(String, f64)> = events
         .iter()
-        .filter(|e| {
-            !matches!(
-                e["kind"].as_str(),
-                Some("InputsFresh" | "PlansHeld" | "Started")
-            )
-        })
+        .filter(|e| !NOTICES.contains(&e["kind"].as_str().unwrap()))
         .map(|e| {
             (
                 e["kind"].as_str().unwrap().to_string(),
@@ -480,8 +503,9 @@ fn check_events(recorded: &Recorded, result: &Value) {
         })
         .collect();
     assert_eq!(engine_events.len(), in_process.len(), "{engine_events:?}");
-    // ROS stamps carry whole nanoseconds: a move whose nominal end falls within a
-    // nanosecond of a sample may finish one sample later than in process.
+    // Head poses travel with nanosecond stamps, so targets differ from the in-process ones
+    // in the last bits, and a move whose end falls right at a sample may finish one sample
+    // later.
     let mut late = 0;
     for (a, b) in engine_events.iter().zip(&in_process) {
         assert_eq!(a.0, b.0, "{a:?} vs {b:?}");
@@ -493,6 +517,25 @@ fn check_events(recorded: &Recorded, result: &Value) {
         late += usize::from(d.abs() >= 1e-6);
     }
     assert!(late <= 8, "{late} events a sample late");
+    let notices: Vec<&str> = kinds
+        .iter()
+        .copied()
+        .filter(|k| NOTICES.contains(k))
+        .collect();
+    assert_eq!(
+        notices,
+        [
+            "Started",
+            "PlansHeld",
+            "InputsFresh",
+            "Paused",
+            "PlansHeld",
+            "Resumed",
+            "ReloadRefused",
+            "InputsFresh"
+        ],
+        "{kinds:?}"
+    );
     let states: Vec<&str> = result["state"]
         .as_array()
         .unwrap()

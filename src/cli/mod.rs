@@ -12,7 +12,10 @@ mod eval;
 mod export;
 mod fmt;
 mod graph;
+mod info;
 mod input;
+mod record;
+mod replay;
 #[cfg(feature = "ros2")]
 mod ros2;
 mod ursim;
@@ -48,6 +51,10 @@ enum Command {
     /// observations, events, state, markers and /tf out (feature `ros2`).
     #[cfg(feature = "ros2")]
     Ros2(ros2::Ros2Args),
+    /// Replay a recorded session through perception and the engine; compare its decisions.
+    Replay(replay::ReplayArgs),
+    /// A recording's channels, message counts, duration and grammar.
+    Info(info::InfoArgs),
 }
 
 /// Runs the parsed command.
@@ -63,5 +70,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Export(args) => export::run(&args),
         #[cfg(feature = "ros2")]
         Command::Ros2(args) => ros2::run(&args),
+        Command::Replay(args) => replay::run(&args),
+        Command::Info(args) => info::run(&args),
     }
 }

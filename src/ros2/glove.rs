@@ -70,8 +70,14 @@ pub struct TopicGloveHandle(Rc<RefCell<Shared>>);
 
 /// A glove state that cannot be used.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("glove state: status {0} is not defined")]
-pub struct BadGloveState(pub u8);
+pub enum BadGloveState {
+    /// A status the message type does not define.
+    #[error("glove state: status {0} is not defined")]
+    Status(u8),
+    /// The reading's time is not finite.
+    #[error("glove state: time {0} is not finite")]
+    Time(f64),
+}
 
 /// How many received states are kept for polls that have not caught up.
 const KEEP: usize = 64;
@@ -84,14 +90,20 @@ impl TopicGloveHandle {
             GloveState::MOVING => GloveStatus::Moving,
             GloveState::FAULT_ACTUATOR => GloveStatus::Fault(GloveFault::Actuator),
             GloveState::FAULT_CONNECTION_LOST => GloveStatus::Fault(GloveFault::ConnectionLost),
-            other => return Err(BadGloveState(other)),
+            other => return Err(BadGloveState::Status(other)),
         };
-        let time_s = state.header.stamp.seconds();
+        // The reading's session-clock seconds: exact where the stamp is rounded to whole
+        // nanoseconds.
+        let reading = GloveReading::from(&state.reading);
+        let time_s = reading.time_s;
+        if !time_s.is_finite() {
+            return Err(BadGloveState::Time(time_s));
+        }
         let mut shared = self.0.borrow_mut();
         shared.received.push(Received {
             time_s,
             status,
-            reading: (&state.reading).into(),
+            reading,
         });
         shared
             .received
@@ -203,6 +215,7 @@ mod tests {
             status,
             reading: gg::GloveReading {
                 header: Header::at(time_s, "tool"),
+                time_s,
                 tendon_tension_n: tension,
                 ..Default::default()
             },
@@ -246,7 +259,10 @@ mod tests {
     #[test]
     fn undefined_status_and_faults() {
         let (mut glove, handle) = TopicGlove::new();
-        assert_eq!(handle.receive(&state(1.0, 9, 0.0)), Err(BadGloveState(9)));
+        assert_eq!(
+            handle.receive(&state(1.0, 9, 0.0)),
+            Err(BadGloveState::Status(9))
+        );
         handle
             .receive(&state(1.0, GloveState::FAULT_ACTUATOR, 0.0))
             .unwrap();

@@ -180,6 +180,7 @@ class Detection2DArray(IdlStruct, typename=ros("vision_msgs", "Detection2DArray"
 @dataclass
 class GazeSample(IdlStruct, typename=ros("gazegrammar_msgs", "GazeSample")):
     header: Header
+    time_s: t.float64
     x_px: t.float64
     y_px: t.float64
     confidence: t.float64
@@ -188,6 +189,7 @@ class GazeSample(IdlStruct, typename=ros("gazegrammar_msgs", "GazeSample")):
 @dataclass
 class GloveReading(IdlStruct, typename=ros("gazegrammar_msgs", "GloveReading")):
     header: Header
+    time_s: t.float64
     tendon_tension_n: t.float64
     motor_voltage_v: t.float64
     fingertip_force_n: t.array[t.float64, 3]
@@ -212,6 +214,7 @@ class EngineEvent(IdlStruct, typename=ros("gazegrammar_msgs", "EngineEvent")):
 @dataclass
 class RobotState(IdlStruct, typename=ros("gazegrammar_msgs", "RobotState")):
     header: Header
+    time_s: t.float64
     tool: Pose
     arm_status: t.uint8
     arm_fault: str
@@ -348,6 +351,7 @@ def glove_state(g, t_s):
         status=g["status"],
         reading=GloveReading(
             header=header(t_s, "tool"),
+            time_s=t_s,
             tendon_tension_n=g["tension"],
             motor_voltage_v=g["voltage"],
             fingertip_force_n=list(g["forces"]),
@@ -441,7 +445,7 @@ def main():
         w["depth"].write(depth_image(step["roi"], t_s))
         g = step["gaze"]
         w["gaze"].write(
-            GazeSample(header=header(t_s, "scene_camera"), x_px=g[0], y_px=g[1], confidence=g[2])
+            GazeSample(header=header(t_s, "scene_camera"), time_s=t_s, x_px=g[0], y_px=g[1], confidence=g[2])
         )
     end = time.time() + args.settle
     while time.time() < end:
@@ -459,7 +463,7 @@ def record(name, s):
     if name == "gaze_point":
         return {"t": seconds(s.header), "frame": s.header.frame_id, "p": [s.point.x, s.point.y, s.point.z]}
     if name == "events":
-        return {"t": seconds(s.header), "kind": s.kind, "state": s.state, "text": s.text}
+        return {"t": seconds(s.header), "kind": s.kind, "state": s.state, "text": s.text, "detail": s.detail}
     if name == "state":
         return {"t": seconds(s.header), "state": s.machine_state, "code": s.machine_code,
                 "arm": s.arm_status, "glove": s.glove_status}
