@@ -343,7 +343,7 @@ fn node_config(dir: &Path) -> (PathBuf, Value) {
 
 #[test]
 fn pick_and_place_over_dds_with_cyclone_on_loopback_only() {
-    let python = common::peers::python(&["cyclonedds"]);
+    let python = common::peers::python(&["cyclonedds", "mcap_ros2"]);
     let dir = scratch("pp");
     let mut recorded = record_pick_and_place();
     let (config, topics) = node_config(&dir);
@@ -371,6 +371,8 @@ fn pick_and_place_over_dds_with_cyclone_on_loopback_only() {
             .arg("--config")
             .arg(&config)
             .args(["--exit-after-idle", "3"])
+            .arg("--record")
+            .arg(dir.join("node.mcap"))
             .stderr(Stdio::piped())
             .spawn()
             .unwrap(),
@@ -411,6 +413,7 @@ fn pick_and_place_over_dds_with_cyclone_on_loopback_only() {
         serde_json::from_str(&std::fs::read_to_string(&result_path).unwrap()).unwrap();
     check_gaze_points(&recorded, &result);
     check_events(&recorded, &result);
+    check_recording(&python, &dir.join("node.mcap"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -443,6 +446,30 @@ fn check_gaze_points(recorded: &Recorded, result: &Value) {
         let d = (0..3).map(|i| (p[i] - rp[i]).powi(2)).sum::<f64>().sqrt();
         assert!(d < 1e-6, "gaze point at {t}: {p:?} vs in-process {rp:?}");
     }
+}
+
+/// The node's MCAP recording, read by PyPI `mcap` with `mcap-ros2-support`: the two
+/// transitions of the task, and gaze points.
+fn check_recording(python: &Path, file: &Path) {
+    let script = "import sys\nfrom mcap_ros2.reader import read_ros2_messages\n\
+        t = [f'{m.ros_msg.from_state}->{m.ros_msg.to_state}' for m in \
+        read_ros2_messages(sys.argv[1], topics=['/engine/transition'])]\n\
+        g = sum(1 for _ in read_ros2_messages(sys.argv[1], topics=['/gaze/point']))\n\
+        print(','.join(t), g)";
+    let out = Command::new(python)
+        .args(["-c", script])
+        .arg(file)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let (transitions, points) = text.trim().split_once(' ').unwrap();
+    assert_eq!(transitions, "idle->vessel,vessel->idle");
+    assert!(points.parse::<usize>().unwrap() > 500, "{text}");
 }
 
 /// The node's own notices on the event topic.

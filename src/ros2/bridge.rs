@@ -104,6 +104,9 @@ pub enum Output {
 
 type NodeSession<R> = Session<SimArm, NodeGlove, R>;
 
+/// Makes the session's recorder once the machine, catalogue and gaze rig are known.
+pub type RecorderFactory<R> = Box<dyn FnOnce(&Machine, &Catalog, &GazeRig) -> Result<R, String>>;
+
 /// The parts a session is built from once the camera is known.
 struct Parts<R> {
     arm: SimArm,
@@ -116,7 +119,7 @@ pub struct Bridge<R: Recorder = NoRecorder> {
     config: NodeConfig,
     catalog: Catalog,
     machine: Option<Machine>,
-    parts: Option<Parts<R>>,
+    parts: Option<Parts<RecorderFactory<R>>>,
     session: Option<NodeSession<R>>,
     glove: Option<TopicGloveHandle>,
     rig: Option<GazeRig>,
@@ -130,8 +133,8 @@ pub struct Bridge<R: Recorder = NoRecorder> {
 
 impl<R: Recorder> Bridge<R> {
     /// A bridge running the checked grammar of `config` (refused if it fails the check),
-    /// recording to `recorder`.
-    pub fn new(config: NodeConfig, recorder: R) -> Result<Self, NodeError> {
+    /// recording to what `recorder` makes when the session starts.
+    pub fn new(config: NodeConfig, recorder: RecorderFactory<R>) -> Result<Self, NodeError> {
         let Checked {
             machine, catalog, ..
         } = check(&config.grammar, config.deny_warnings).map_err(NodeError::Grammar)?;
@@ -229,12 +232,8 @@ impl<R: Recorder> Bridge<R> {
     }
 
     fn build_session(&mut self, info: &CameraInfo) -> Result<(), String> {
-        let camera = camera_model(info).map_err(|e| e.to_string())?;
-        let (Some(machine), Some(parts)) = (self.machine.take(), self.parts.take()) else {
-            return Err("no machine to run".to_string());
-        };
         let rig = GazeRig {
-            camera,
+            camera: camera_model(info).map_err(|e| e.to_string())?,
             method: Method::Pinhole,
             camera_to_head: self
                 .config
@@ -242,6 +241,16 @@ impl<R: Recorder> Bridge<R> {
                 .camera_to_head()
                 .map_err(|e| e.to_string())?,
             world_to_base: self.config.rig.world_to_base().map_err(|e| e.to_string())?,
+        };
+        let (Some(machine), Some(parts)) = (self.machine.take(), self.parts.take()) else {
+            return Err("the recorder could not be made; the node cannot run".to_string());
+        };
+        let recorder = (parts.recorder)(&machine, &self.catalog, &rig)
+            .map_err(|e| format!("recorder: {e}"))?;
+        let parts = Parts {
+            arm: parts.arm,
+            glove: parts.glove,
+            recorder,
         };
         let session = self.session_from(machine, rig, parts)?;
         self.session = Some(session);

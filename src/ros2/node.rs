@@ -153,7 +153,7 @@ pub struct RosNode<R: Recorder> {
     poll: Poll,
     events: Events,
     counts: Counts,
-    _node: Node,
+    node: Node,
 }
 
 const WAKE: Token = Token(0);
@@ -209,8 +209,13 @@ impl<R: Recorder> RosNode<R> {
             poll,
             events: Events::with_capacity(64),
             counts: Counts::default(),
-            _node: node,
+            node,
         })
+    }
+
+    /// The node's fully qualified name.
+    pub fn name(&self) -> String {
+        self.node.fully_qualified_name()
     }
 
     /// The bridge (the session, the machine).
