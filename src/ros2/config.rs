@@ -613,6 +613,30 @@ impl NodeConfig {
 }
 
 impl Topics {
+    /// Every topic with its field name, to change.
+    pub fn all_mut(&mut self) -> [(&'static str, &mut TopicConfig); 18] {
+        [
+            ("topics.gaze", &mut self.gaze),
+            ("topics.depth", &mut self.depth),
+            ("topics.camera_info", &mut self.camera_info),
+            ("topics.head_pose", &mut self.head_pose),
+            ("topics.detections", &mut self.detections),
+            ("topics.glove_state", &mut self.glove_state),
+            ("topics.reset", &mut self.reset),
+            ("topics.pause", &mut self.pause),
+            ("topics.reload", &mut self.reload),
+            ("topics.emergency_stop", &mut self.emergency_stop),
+            ("topics.gaze_point", &mut self.gaze_point),
+            ("topics.observation", &mut self.observation),
+            ("topics.intent", &mut self.intent),
+            ("topics.state", &mut self.state),
+            ("topics.events", &mut self.events),
+            ("topics.markers", &mut self.markers),
+            ("topics.tf", &mut self.tf),
+            ("topics.glove_command", &mut self.glove_command),
+        ]
+    }
+
     /// Every topic with its field name.
     pub fn all(&self) -> [(&'static str, &TopicConfig); 18] {
         [

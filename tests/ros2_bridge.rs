@@ -1,0 +1,277 @@
+//! The node's logic without DDS: its configuration file, reload (checked first; a failing
+//! grammar is refused and the running one stays), pause and staleness on the event topic,
+//! and the input parsers on arbitrary messages (no panic).
+#![cfg(feature = "ros2")]
+
+use std::path::{Path, PathBuf};
+
+use proptest::prelude::*;
+
+use gazegrammar::ros2::bridge::RecorderFactory;
+use gazegrammar::ros2::config::{ConfigError, NodeConfig};
+use gazegrammar::ros2::inputs::{camera_model, depth_roi};
+use gazegrammar::ros2::{Bridge, Output};
+use gazegrammar::ros2msg::gazegrammar_msgs::{EngineEvent, GazeSample};
+use gazegrammar::ros2msg::geometry_msgs::{Point, Pose, PoseStamped, Quaternion};
+use gazegrammar::ros2msg::sensor_msgs::{CameraInfo, Image, RegionOfInterest};
+use gazegrammar::ros2msg::std_msgs::Header;
+use gazegrammar::session::NoRecorder;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn config_text() -> String {
+    std::fs::read_to_string(root().join("config/ros2.yaml")).unwrap()
+}
+
+fn config() -> NodeConfig {
+    NodeConfig::load(&root().join("config/ros2.yaml")).unwrap()
+}
+
+fn bridge() -> Bridge<NoRecorder> {
+    let factory: RecorderFactory<NoRecorder> = Box::new(|_, _, _| Ok(NoRecorder));
+    Bridge::new(config(), factory).unwrap()
+}
+
+fn events(out: &[Output]) -> Vec<EngineEvent> {
+    out.iter()
+        .filter_map(|o| match o {
+            Output::Event(e) => Some(e.clone()),
+            _ => None,
+        })
+        .collect()
+}
+
+fn camera_info() -> CameraInfo {
+    CameraInfo {
+        header: Header::at(0.0, "scene_camera"),
+        width: 1280,
+        height: 720,
+        distortion_model: "plumb_bob".to_string(),
+        d: vec![0.0; 5],
+        k: [645.0, 0.0, 637.5, 0.0, 645.0, 359.5, 0.0, 0.0, 1.0],
+        ..Default::default()
+    }
+}
+
+fn depth(width: u32, height: u32) -> Image {
+    Image {
+        header: Header::at(0.0, "scene_camera"),
+        width,
+        height,
+        encoding: "16UC1".to_string(),
+        is_bigendian: 0,
+        step: width * 2,
+        data: (0..width * height)
+            .flat_map(|_| 900u16.to_le_bytes())
+            .collect(),
+    }
+}
+
+#[test]
+fn the_shipped_configuration_loads_and_is_loopback_only() {
+    let c = config();
+    assert_eq!(c.dds.networks, [std::net::IpAddr::from([127, 0, 0, 1])]);
+    assert!(c.grammar.grammar.is_file());
+}
+
+#[test]
+fn configuration_errors_name_file_line_and_column() {
+    let text = config_text().replace("staleness_ms:", "staleness:");
+    let err = NodeConfig::from_yaml(&text, Path::new("lab/ros2.yaml")).unwrap_err();
+    let ConfigError::Yaml(e) = &err else {
+        panic!("{err}")
+    };
+    assert_eq!(e.path, "lab/ros2.yaml");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("staleness:"))
+        .unwrap()
+        + 1;
+    assert_eq!((e.line, e.column), (line, 1), "{err}");
+
+    let twice = config_text().replace(
+        "glove_state: {name: /glove/state}",
+        "glove_state: {name: /gaze}",
+    );
+    let err = NodeConfig::from_yaml(&twice, Path::new("c.yaml")).unwrap_err();
+    assert!(err.to_string().contains("`/gaze` is also used"), "{err}");
+
+    let none = config_text().replace("networks: [127.0.0.1]", "networks: []");
+    let err = NodeConfig::from_yaml(&none, Path::new("c.yaml")).unwrap_err();
+    assert!(err.to_string().contains("dds.networks"), "{err}");
+}
+
+fn write_grammar(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gg-ros2-bridge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_reload_that_fails_the_check_is_refused_and_the_grammar_stays() {
+    let mut b = bridge();
+    let mut out = Vec::new();
+    b.on_camera_info(camera_info(), &mut out);
+    let before = b.machine().unwrap().name.clone();
+    // Parses and compiles, but `idle` can never be left: verification errors.
+    let bad = write_grammar(
+        "stuck.grammar",
+        "grammar stuck\nstate idle = grip open, holds nothing\n\
+         state lost = grip closed, holds nothing\ninitial idle\n\
+         on grasp_lost from lost to idle\n",
+    );
+    out.clear();
+    b.on_reload(bad.to_str().unwrap(), &mut out);
+    let e = events(&out);
+    assert_eq!(e.len(), 1);
+    assert_eq!(e[0].kind, "ReloadRefused");
+    assert!(e[0].text.contains("fails the check"), "{}", e[0].text);
+    assert!(e[0].text.contains("stuck.grammar"), "{}", e[0].text);
+    assert_eq!(b.machine().unwrap().name, before);
+
+    out.clear();
+    b.on_reload(
+        root().join("grammars/kitchen.grammar").to_str().unwrap(),
+        &mut out,
+    );
+    let e = events(&out);
+    assert_eq!(e[0].kind, "Reloaded", "{}", e[0].text);
+    assert_ne!(b.machine().unwrap().name, before);
+    assert!(b.session().is_some(), "the session runs the new grammar");
+}
+
+#[test]
+fn stale_inputs_and_pause_hold_new_plans_and_say_so() {
+    let mut b = bridge();
+    let mut out = Vec::new();
+    b.on_camera_info(camera_info(), &mut out);
+    b.on_depth(&depth(1280, 720), &mut out);
+    let pose = |t: f64| PoseStamped {
+        header: Header::at(t, "world"),
+        pose: Pose {
+            position: Point {
+                x: 1.0,
+                y: 0.5,
+                z: 1.2,
+            },
+            orientation: Quaternion {
+                w: 1.0,
+                ..Default::default()
+            },
+        },
+    };
+    let gaze = |t: f64| GazeSample {
+        header: Header::at(t, "scene_camera"),
+        time_s: t,
+        x_px: 640.0,
+        y_px: 360.0,
+        confidence: 1.0,
+    };
+    b.on_head_pose(&pose(1.0), &mut out);
+    out.clear();
+    b.on_gaze(&gaze(1.0), &mut out);
+    let e = events(&out);
+    assert!(
+        e.iter().any(|e| e.kind == "PlansHeld"
+            && e.text == "no new plans: no detections yet, no glove state yet"),
+        "{e:?}"
+    );
+    assert!(
+        out.iter().any(|o| matches!(o, Output::GazePoint(_))),
+        "gaze points go on while plans are held"
+    );
+    assert!(!out.iter().any(|o| matches!(o, Output::Observation(_))));
+    // Said once, not at every sample.
+    out.clear();
+    b.on_head_pose(&pose(1.01), &mut out);
+    b.on_gaze(&gaze(1.01), &mut out);
+    assert!(!events(&out).iter().any(|e| e.kind == "PlansHeld"));
+    // The head pose goes stale.
+    out.clear();
+    b.on_gaze(&gaze(1.2), &mut out);
+    let e = events(&out);
+    assert!(
+        e.iter().any(|e| e.kind == "PlansHeld"
+            && e.text.starts_with("no new plans: no head pose for 190 ms")),
+        "{e:?}"
+    );
+    out.clear();
+    b.on_pause(true, &mut out);
+    assert_eq!(events(&out)[0].kind, "Paused");
+}
+
+#[test]
+fn a_cropped_depth_image_is_placed_by_the_camera_info_roi() {
+    let mut info = camera_info();
+    info.roi = RegionOfInterest {
+        x_offset: 600,
+        y_offset: 300,
+        width: 11,
+        height: 7,
+        do_rectify: false,
+    };
+    let roi = depth_roi(&depth(11, 7), &info).unwrap();
+    assert_eq!(
+        (roi.left, roi.top, roi.width, roi.height),
+        (600, 300, 11, 7)
+    );
+    assert!(roi.data.iter().all(|&d| d == 900));
+    assert!(
+        depth_roi(&depth(12, 7), &info).is_err(),
+        "size differs from roi"
+    );
+    info.roi.x_offset = 1275;
+    assert!(
+        depth_roi(&depth(11, 7), &info).is_err(),
+        "outside the image"
+    );
+    let model = camera_model(&camera_info()).unwrap();
+    assert_eq!(model.intrinsics().fx, 645.0);
+    let mut unknown = camera_info();
+    unknown.distortion_model = "fisheye_mystery".to_string();
+    assert!(camera_model(&unknown).is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn depth_and_camera_info_never_panic(
+        width in 0u32..40, height in 0u32..40, step in 0u32..100,
+        len in 0usize..4000, left in 0u32..2000, top in 0u32..2000,
+        rw in 0u32..40, rh in 0u32..40, big in 0u8..2,
+        encoding in prop::sample::select(vec!["16UC1", "mono16", "32FC1", ""]),
+        k in prop::array::uniform9(-1e3f64..1e3),
+        d in prop::collection::vec(prop::num::f64::ANY, 0..9),
+        model in prop::sample::select(vec!["plumb_bob", "rational_polynomial", "equidistant", "", "x"]),
+        cw in 0u32..2000, ch in 0u32..2000,
+    ) {
+        let image = Image {
+            width, height, step, is_bigendian: big, encoding: encoding.to_string(),
+            data: vec![7; len], ..Default::default()
+        };
+        let info = CameraInfo {
+            width: cw, height: ch, k, d, distortion_model: model.to_string(),
+            roi: RegionOfInterest { x_offset: left, y_offset: top, width: rw, height: rh, do_rectify: false },
+            ..Default::default()
+        };
+        if let Ok(roi) = depth_roi(&image, &info) {
+            prop_assert_eq!(roi.data.len(), (roi.width * roi.height) as usize);
+            prop_assert!(roi.left + roi.width <= cw && roi.top + roi.height <= ch);
+        }
+        let _ = camera_model(&info);
+    }
+
+    #[test]
+    fn the_configuration_parser_never_panics(cut in 0usize..4000, junk in "[ -~\n]{0,40}") {
+        let text = config_text();
+        let cut = cut.min(text.len());
+        let cut = (0..=cut).rev().find(|&i| text.is_char_boundary(i)).unwrap_or(0);
+        let mangled = format!("{}{junk}{}", &text[..cut], &text[cut..]);
+        let _ = NodeConfig::from_yaml(&mangled, Path::new("config/ros2.yaml"));
+    }
+}
