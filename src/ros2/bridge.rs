@@ -380,30 +380,26 @@ impl<R: Recorder> Bridge<R> {
             )));
         }
         let mut events = Vec::new();
-        if shut.is_open() {
-            match session.on_gaze(&sample, &depth, &mut events) {
-                Ok(o) => {
-                    let m = observation(&o, &self.catalog.objects);
-                    if o.intent {
-                        out.push(Output::Intent(m.clone()));
-                    }
-                    out.push(Output::Observation(m));
-                }
-                Err(e) => self.notice_input(e, out),
-            }
-        }
+        let observed = shut
+            .is_open()
+            .then(|| session.on_gaze(&sample, &depth, &mut events));
+        let ticked = session.tick(sample.time_s, &mut events);
         self.depth = Some(depth);
-        if let Err(e) = self.session_mut().tick(sample.time_s, &mut events) {
+        match observed {
+            Some(Ok(o)) => {
+                let m = observation(&o, &self.catalog.objects);
+                if o.intent {
+                    out.push(Output::Intent(m.clone()));
+                }
+                out.push(Output::Observation(m));
+            }
+            Some(Err(e)) => self.notice_input(e, out),
+            None => {}
+        }
+        if let Err(e) = ticked {
             self.notice_input(e, out);
         }
         self.after(sample.time_s, &events, point.as_ref(), out);
-    }
-
-    fn session_mut(&mut self) -> &mut NodeSession<R> {
-        match &mut self.session {
-            Some(s) => s,
-            None => unreachable!("only called with a session"),
-        }
     }
 
     fn notice_input(&self, e: crate::engine::InputError, out: &mut Vec<Output>) {

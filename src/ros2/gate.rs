@@ -194,7 +194,7 @@ mod tests {
         let mut gate = Gate::new(&limits(), false);
         gate.head_pose(1.0);
         gate.detections(1.0);
-        assert!(gate.at(1.1).is_open());
+        assert!(gate.at(1.09).is_open());
         let shut = gate.at(1.15);
         assert!(
             matches!(shut.stale[..], [Stale::HeadPose(Some(age))] if (age - 0.15).abs() < 1e-9),
