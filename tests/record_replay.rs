@@ -9,7 +9,7 @@ use std::io::BufReader;
 
 use proptest::prelude::*;
 
-use common::recording::{demo, gazegrammar, record_demo};
+use common::recording::{demo, gazegrammar, record_demo, record_with_stop};
 use gazegrammar::grammar::SourceFile;
 use gazegrammar::record::info::info;
 use gazegrammar::record::replay::replay;
@@ -168,4 +168,15 @@ proptest! {
         }
         let _ = info(bytes.as_slice());
     }
+}
+
+#[test]
+fn an_emergency_stop_and_a_reset_are_recorded_and_replayed() {
+    let path = record_with_stop(&format!("estop-{}", std::process::id()));
+    let report = replay(BufReader::new(File::open(&path).unwrap()), None).unwrap();
+    assert!(report.divergence.is_none(), "{:?}", report.divergence);
+    assert!(report.damage.is_none());
+    let summary = info(BufReader::new(File::open(&path).unwrap()));
+    assert_eq!(summary.channels["/session/input"].messages, 2);
+    assert_eq!(report.matched, summary.channels["/engine/event"].messages);
 }

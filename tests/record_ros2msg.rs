@@ -11,7 +11,7 @@ use gazegrammar::ros2msg::builtin_interfaces::{Duration, Time};
 use gazegrammar::ros2msg::gazegrammar_msgs::*;
 use gazegrammar::ros2msg::geometry_msgs::*;
 use gazegrammar::ros2msg::sensor_msgs::*;
-use gazegrammar::ros2msg::std_msgs::{ColorRGBA, Header};
+use gazegrammar::ros2msg::std_msgs::{Bool, ColorRGBA, Empty, Header, StringMsg};
 use gazegrammar::ros2msg::tf2_msgs::TFMessage;
 use gazegrammar::ros2msg::vision_msgs::*;
 use gazegrammar::ros2msg::visualization_msgs::*;
@@ -166,6 +166,14 @@ fn every_type_matches_its_msg_file_and_embeds_its_dependencies() {
         GloveReading,
         GraspState,
         RobotState,
+        Detection,
+        Detections,
+        HeadPose,
+        GloveState,
+        Bool,
+        StringMsg,
+        Empty,
+        OperatorInput,
     );
     // Every .msg file in the repository has its type.
     let mut files = 0;

@@ -115,8 +115,10 @@ pub struct ReplayReport {
     pub matched: u64,
     /// With the recorded grammar: the first divergence.
     pub divergence: Option<Difference>,
-    /// With another grammar: every decision that differs.
+    /// With another grammar: the decisions that differ (the first [`MAX_DIFFERENCES`]).
     pub differences: Vec<Difference>,
+    /// With another grammar: how many decisions differ.
+    pub differing: u64,
     /// The damage that ended the file early, if any (what came before was replayed).
     pub damage: Option<String>,
     /// The seconds of session replayed.
@@ -243,6 +245,9 @@ impl Sources {
     }
 }
 
+/// A what-if keeps this many differences (memory stays bounded; `differing` counts them all).
+pub const MAX_DIFFERENCES: usize = 1000;
+
 /// Two event times are the same within this, nanoseconds (the recording keeps nanoseconds).
 const SAME_TIME_NS: i64 = 2;
 
@@ -269,7 +274,16 @@ pub fn replay<R: Read>(
     source: R,
     grammar: Option<&SourceFile>,
 ) -> Result<ReplayReport, ReplayError> {
-    let mut reader = RecordingReader::new(source);
+    let mut reader = RecordingReader::new(source).only(&[
+        topics::HEAD_POSE_RAW,
+        topics::DETECTIONS_RAW,
+        topics::GAZE,
+        topics::DEPTH,
+        topics::OPERATOR_INPUT,
+        topics::EVENT,
+        topics::ACTION_COMMAND,
+        topics::ROBOT_STATE,
+    ]);
     let mut sources = Sources::default();
     let mut report = ReplayReport::default();
     let mut running: Option<Running> = None;
@@ -281,17 +295,17 @@ pub fn replay<R: Read>(
                 break;
             }
         };
-        let (topic, log_time_ns, data) = match item {
+        let (channel, log_time_ns, data) = match item {
             Item::Attachment { name, data } => {
                 sources.add(&name, &data);
                 continue;
             }
-            Item::Metadata { .. } => continue,
+            Item::Metadata { .. } | Item::Channel(_) => continue,
             Item::Message {
                 channel,
                 log_time_ns,
                 data,
-            } => (channel.topic, log_time_ns, data),
+            } => (channel, log_time_ns, data),
         };
         report.messages += 1;
         let run = match running.as_mut() {
@@ -326,7 +340,7 @@ pub fn replay<R: Read>(
         };
         let time_s = log_time_ns as f64 * 1e-9;
         report.duration_s = report.duration_s.max(time_s);
-        match run.feed(&topic, time_s, &data, &mut report) {
+        match run.feed(&channel.topic, time_s, &data, &mut report) {
             Ok(Some(divergence)) => {
                 report.divergence = Some(divergence);
                 return Ok(report);
@@ -390,6 +404,13 @@ impl Running {
                         .on_gaze(&sample, &roi, &mut self.events)
                         .map_err(input)?;
                 }
+            }
+            topics::OPERATOR_INPUT => {
+                let m: gg::OperatorInput = decode(data).map_err(cdr)?;
+                let given = (&m).try_into().map_err(convert)?;
+                self.session
+                    .handle(&given, &mut self.events)
+                    .map_err(input)?;
             }
             topics::EVENT => {
                 let m: gg::EngineEvent = decode(data).map_err(cdr)?;
@@ -501,7 +522,10 @@ impl Running {
             if !report.what_if {
                 return Some(difference);
             }
-            report.differences.push(difference);
+            report.differing += 1;
+            if report.differences.len() < MAX_DIFFERENCES {
+                report.differences.push(difference);
+            }
         }
         None
     }
