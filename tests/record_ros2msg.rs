@@ -172,9 +172,13 @@ fn every_type_matches_its_msg_file_and_embeds_its_dependencies() {
         GloveState,
         Bool,
         StringMsg,
-        Empty,
         OperatorInput,
     );
+    // std_msgs/Empty has no fields in its .msg; its struct carries the placeholder member
+    // ROS 2's generated types add (`structure_needs_at_least_one_field`, one byte in CDR).
+    assert_eq!(<Empty as Message>::SCHEMA.trim(), "");
+    assert_eq!(fields_of::<Empty>(), ["structure_needs_at_least_one_field"]);
+    let n = n + 1;
     // Every .msg file in the repository has its type.
     let mut files = 0;
     for package in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/msg")).unwrap() {
