@@ -22,6 +22,8 @@ pub mod machine;
 pub mod perception;
 #[cfg(feature = "mcap")]
 pub mod record;
+#[cfg(feature = "ros2")]
+pub mod ros2;
 #[cfg(feature = "ros2msg")]
 pub mod ros2msg;
 pub mod session;

@@ -11,7 +11,7 @@ use gazegrammar::ros2msg::builtin_interfaces::{Duration, Time};
 use gazegrammar::ros2msg::gazegrammar_msgs::*;
 use gazegrammar::ros2msg::geometry_msgs::*;
 use gazegrammar::ros2msg::sensor_msgs::*;
-use gazegrammar::ros2msg::std_msgs::{ColorRGBA, Header};
+use gazegrammar::ros2msg::std_msgs::{Bool, ColorRGBA, Empty, Header, StringMsg};
 use gazegrammar::ros2msg::tf2_msgs::TFMessage;
 use gazegrammar::ros2msg::vision_msgs::*;
 use gazegrammar::ros2msg::visualization_msgs::*;
@@ -169,8 +169,16 @@ fn every_type_matches_its_msg_file_and_embeds_its_dependencies() {
         Detection,
         Detections,
         HeadPose,
+        GloveState,
+        Bool,
+        StringMsg,
         OperatorInput,
     );
+    // std_msgs/Empty has no fields in its .msg; its struct carries the placeholder member
+    // ROS 2's generated types add (`structure_needs_at_least_one_field`, one byte in CDR).
+    assert_eq!(<Empty as Message>::SCHEMA.trim(), "");
+    assert_eq!(fields_of::<Empty>(), ["structure_needs_at_least_one_field"]);
+    let n = n + 1;
     // Every .msg file in the repository has its type.
     let mut files = 0;
     for package in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/msg")).unwrap() {
