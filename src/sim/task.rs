@@ -166,7 +166,12 @@ const BOX_SPOTS_M: [f64; 5] = [0.0, -0.015, 0.015, -0.03, 0.03];
 /// A point on the side of the solid facing the eye, `across` its radius from the middle
 /// (negative: to the left) and `up` its height from the bottom (fractions).
 pub fn surface_point(solid: &Solid, across: f64, up: f64) -> Point3<Base> {
-    let eye = Vector3::from(EYE_M);
+    surface_point_from(&Vector3::from(EYE_M), solid, across, up)
+}
+
+/// [`surface_point`] as seen from `eye` (base frame, metres): the user who leans sees
+/// another side, and another middle.
+fn surface_point_from(eye: &Vector3<f64>, solid: &Solid, across: f64, up: f64) -> Point3<Base> {
     let centre = solid.centre();
     let (radius, z) = match *solid {
         Solid::Cylinder {
@@ -202,7 +207,12 @@ fn rest_point() -> Point3<Base> {
 
 /// The point of a part the user's head aims at.
 pub fn part_point(solid: &Solid, part: Part) -> Point3<Base> {
-    surface_point(solid, part_across(part)[0], HEIGHTS[0])
+    part_point_from(&Vector3::from(EYE_M), solid, part)
+}
+
+/// [`part_point`] as seen from `eye`.
+fn part_point_from(eye: &Vector3<f64>, solid: &Solid, part: Part) -> Point3<Base> {
+    surface_point_from(eye, solid, part_across(part)[0], HEIGHTS[0])
 }
 
 /// Where across the solid a part's spots are, fractions of the radius, best first.
@@ -216,7 +226,7 @@ fn part_across(part: Part) -> Vec<f64> {
 
 /// A point on the top face of an upright cylinder, `across` its radius from the middle and
 /// `toward` the eye (negative: the far half), both as fractions of what fits.
-fn top_point(solid: &Solid, across: f64, toward: f64) -> Option<Point3<Base>> {
+fn top_point(eye: &Vector3<f64>, solid: &Solid, across: f64, toward: f64) -> Option<Point3<Base>> {
     let Solid::Cylinder {
         base,
         radius_m,
@@ -225,7 +235,7 @@ fn top_point(solid: &Solid, across: f64, toward: f64) -> Option<Point3<Base>> {
     else {
         return None;
     };
-    let mut to_eye = Vector3::from(EYE_M) - base;
+    let mut to_eye = eye - base;
     to_eye.z = 0.0;
     let to_eye = to_eye.normalize();
     let right = Vector3::z().cross(&to_eye);
@@ -240,20 +250,25 @@ const TOP_TOWARD: [f64; 4] = [0.0, -0.5, 0.5, -0.85];
 
 /// Every spot of thing `index`'s part the user might look at, best first: on the side
 /// facing the user, then on the top face.
-fn part_candidates(scene: &Scene, index: usize, parts: &[Part]) -> Vec<Point3<Base>> {
+fn part_candidates(
+    scene: &Scene,
+    eye: &Vector3<f64>,
+    index: usize,
+    parts: &[Part],
+) -> Vec<Point3<Base>> {
     let solid = &scene.things[index].solid;
     let mut spots = Vec::new();
     for up in HEIGHTS {
         for part in parts {
             for across in part_across(*part) {
-                spots.push(surface_point(solid, across, up));
+                spots.push(surface_point_from(eye, solid, across, up));
             }
         }
     }
     for toward in TOP_TOWARD {
         for part in parts {
             for across in part_across(*part) {
-                spots.extend(top_point(solid, across, toward));
+                spots.extend(top_point(eye, solid, across, toward));
             }
         }
     }
@@ -280,13 +295,15 @@ struct View {
     spots: Vec<Point3<Base>>,
 }
 
-/// The first lean from which thing `index`'s part has spots in clear view, if any.
+/// The first lean from which thing `index`'s part has spots in clear view, if any (the part
+/// and its spots as seen from the leaned eye).
 fn part_view(scene: &Scene, index: usize, parts: &[Part]) -> Option<View> {
-    let aim = part_point(&scene.things[index].solid, parts[0]);
-    let candidates = part_candidates(scene, index, parts);
     LEANS_M.iter().find_map(|lean| {
         let lean = Vector3::from(*lean);
         let eye = Vector3::from(EYE_M) + lean;
+        // The parts are where this eye sees them: a lean turns the object's middle.
+        let aim = part_point_from(&eye, &scene.things[index].solid, parts[0]);
+        let candidates = part_candidates(scene, &eye, index, parts);
         let camera = sight::aimed_camera(&eye, &aim, rig::camera().intrinsics().ppx);
         let (spots, clear) = sight::clear_spots(scene, Some(index), &candidates, |_| camera);
         clear.then_some(View { lean, aim, spots })
