@@ -21,12 +21,6 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gazegrammar::record::replay::replay;
 use gazegrammar::record::writer::create_file;
 use gazegrammar::record::{Item, McapRecorder, Provenance, RecordingReader};
-use gazegrammar::ros2msg::gazegrammar_msgs as gg;
-use gazegrammar::ros2msg::geometry_msgs::{PointStamped, PoseStamped};
-use gazegrammar::ros2msg::sensor_msgs::CameraInfo;
-use gazegrammar::ros2msg::tf2_msgs::TFMessage;
-use gazegrammar::ros2msg::vision_msgs::Detection2DArray;
-use gazegrammar::ros2msg::visualization_msgs::MarkerArray;
 use gazegrammar::ros2msg::{Message, decode};
 use gazegrammar::session::Recorder;
 use gazegrammar::sim::setup::load_assist;
@@ -100,27 +94,7 @@ fn decoder(schema: &str) -> fn(&[u8]) -> bool {
             $( if schema == <$ty as Message>::TYPE_NAME { return ok::<$ty>; } )*
         };
     }
-    by_type!(
-        gg::GazeSample,
-        gg::DepthRoi,
-        gg::HeadPose,
-        gg::Detections,
-        gg::Observation,
-        gg::Transition,
-        gg::EngineEvent,
-        gg::ActionCommand,
-        gg::ActionResult,
-        gg::GloveReading,
-        gg::GraspState,
-        gg::RobotState,
-        gg::OperatorInput,
-        PointStamped,
-        PoseStamped,
-        Detection2DArray,
-        TFMessage,
-        MarkerArray,
-        CameraInfo
-    );
+    gazegrammar::with_recorded_types!(by_type);
     |_| false
 }
 

@@ -254,13 +254,7 @@ fn a_failure_while_holding_keeps_what_the_glove_holds() {
     world.tick();
     world.intent_at(1);
     // Into the lift of the grasp: the hand holds the cup.
-    while !world
-        .kinds()
-        .iter()
-        .any(|k| matches!(k, EventKind::StepStarted { index: 4, .. }))
-    {
-        world.tick();
-    }
+    world.tick_until_step(4);
     world.tick();
     world.arm_faults.trip(ArmFault::ProtectiveStop);
     world.run_for(0.5);
@@ -280,13 +274,7 @@ fn a_glove_fault_mid_close_fails_the_plan_and_stops_the_arm() {
     let mut world = World::paper();
     world.tick();
     world.intent_at(1);
-    while !world
-        .kinds()
-        .iter()
-        .any(|k| matches!(k, EventKind::StepStarted { index: 2, .. }))
-    {
-        world.tick();
-    }
+    world.tick_until_step(2);
     world.glove_faults.trip(GloveFault::Actuator);
     world.run_for(1.0);
     let f = faults(&world);

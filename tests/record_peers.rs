@@ -15,12 +15,6 @@ use serde_json::Value;
 use common::peers;
 use common::recording::record_with_stop;
 use gazegrammar::record::{Item, RecordingReader};
-use gazegrammar::ros2msg::gazegrammar_msgs as gg;
-use gazegrammar::ros2msg::geometry_msgs::{PointStamped, PoseStamped};
-use gazegrammar::ros2msg::sensor_msgs::CameraInfo;
-use gazegrammar::ros2msg::tf2_msgs::TFMessage;
-use gazegrammar::ros2msg::vision_msgs::Detection2DArray;
-use gazegrammar::ros2msg::visualization_msgs::MarkerArray;
 use gazegrammar::ros2msg::{Message, decode};
 
 /// A payload decoded by our types, as JSON values.
@@ -33,27 +27,7 @@ fn ours(schema: &str, data: &[u8]) -> Value {
             $( if schema == <$ty as Message>::TYPE_NAME { return json::<$ty>(data); } )*
         };
     }
-    by_type!(
-        gg::GazeSample,
-        gg::DepthRoi,
-        gg::HeadPose,
-        gg::Detections,
-        gg::Observation,
-        gg::Transition,
-        gg::EngineEvent,
-        gg::ActionCommand,
-        gg::ActionResult,
-        gg::GloveReading,
-        gg::GraspState,
-        gg::RobotState,
-        gg::OperatorInput,
-        PointStamped,
-        PoseStamped,
-        Detection2DArray,
-        TFMessage,
-        MarkerArray,
-        CameraInfo
-    );
+    gazegrammar::with_recorded_types!(by_type);
     panic!("no type for schema {schema}");
 }
 

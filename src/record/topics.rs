@@ -76,3 +76,33 @@ pub const ALL: [(&str, &str, &str); 20] = [
 const fn channel<M: Message>(topic: &'static str) -> (&'static str, &'static str, &'static str) {
     (topic, M::TYPE_NAME, M::SCHEMA)
 }
+
+/// Calls the macro `$m` with every message type a recording holds (each once), as paths:
+/// `$m!(GazeSample, …, CameraInfo)`. For code that dispatches on a channel's schema name,
+/// e.g. `if schema == <T as Message>::TYPE_NAME { … }` for each type.
+#[macro_export]
+macro_rules! with_recorded_types {
+    ($m:ident) => {
+        $m!(
+            $crate::ros2msg::gazegrammar_msgs::GazeSample,
+            $crate::ros2msg::gazegrammar_msgs::DepthRoi,
+            $crate::ros2msg::gazegrammar_msgs::HeadPose,
+            $crate::ros2msg::gazegrammar_msgs::Detections,
+            $crate::ros2msg::gazegrammar_msgs::Observation,
+            $crate::ros2msg::gazegrammar_msgs::Transition,
+            $crate::ros2msg::gazegrammar_msgs::EngineEvent,
+            $crate::ros2msg::gazegrammar_msgs::ActionCommand,
+            $crate::ros2msg::gazegrammar_msgs::ActionResult,
+            $crate::ros2msg::gazegrammar_msgs::GloveReading,
+            $crate::ros2msg::gazegrammar_msgs::GraspState,
+            $crate::ros2msg::gazegrammar_msgs::RobotState,
+            $crate::ros2msg::gazegrammar_msgs::OperatorInput,
+            $crate::ros2msg::geometry_msgs::PointStamped,
+            $crate::ros2msg::geometry_msgs::PoseStamped,
+            $crate::ros2msg::vision_msgs::Detection2DArray,
+            $crate::ros2msg::tf2_msgs::TFMessage,
+            $crate::ros2msg::visualization_msgs::MarkerArray,
+            $crate::ros2msg::sensor_msgs::CameraInfo
+        )
+    };
+}

@@ -333,6 +333,17 @@ impl World {
             .count()
     }
 
+    /// Ticks until the plan's step `index` has started.
+    pub fn tick_until_step(&mut self, index: usize) {
+        while !self
+            .kinds()
+            .iter()
+            .any(|k| matches!(k, EventKind::StepStarted { index: i, .. } if *i == index))
+        {
+            self.tick();
+        }
+    }
+
     pub fn glove_commands(&self) -> &[GloveCommand] {
         self.engine.glove().commands()
     }
