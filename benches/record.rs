@@ -24,7 +24,7 @@ use gazegrammar::record::{Item, McapRecorder, Provenance, RecordingReader};
 use gazegrammar::ros2msg::{Message, decode};
 use gazegrammar::session::Recorder;
 use gazegrammar::sim::setup::load_assist;
-use gazegrammar::sim::world::gaze_rig;
+use gazegrammar::sim::world::setup;
 use gazegrammar::sim::{Noise, SimConfig, Task, World};
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
@@ -59,8 +59,7 @@ fn record(minutes: u32) -> PathBuf {
         BTreeMap::new(),
     )
     .unwrap();
-    let recorder =
-        create_file(&path, &machine, &catalog.objects, &gaze_rig(), &provenance).unwrap();
+    let recorder = create_file(&path, &machine, &catalog.objects, &setup(), &provenance).unwrap();
     let shared = Rc::new(RefCell::new(recorder));
     let started = Instant::now();
     let mut w = world(Box::new(shared.clone()));
@@ -203,7 +202,7 @@ fn benches(c: &mut Criterion) {
                 Cursor::new(Vec::new()),
                 &machine,
                 &catalog.objects,
-                &gaze_rig(),
+                &setup(),
                 &Provenance::default(),
             )
             .unwrap();

@@ -53,6 +53,15 @@ pub fn run(args: &InfoArgs) -> ExitCode {
             info.start_s,
             info.end_s
         );
+        match (&info.setup, &info.setup_error) {
+            (Some(s), _) => {
+                for line in s.to_string().lines() {
+                    println!("set-up:     {line}");
+                }
+            }
+            (None, Some(e)) => println!("set-up:     unusable: {e}"),
+            (None, None) => println!("set-up:     none stored (replay uses the simulator's)"),
+        }
         for (k, v) in &info.metadata {
             println!("metadata:   {k} = {v}");
         }

@@ -12,7 +12,7 @@ use gazegrammar::catalog::Catalog;
 use gazegrammar::machine::Machine;
 use gazegrammar::record::writer::create_file;
 use gazegrammar::record::{McapRecorder, Provenance};
-use gazegrammar::sim::world::gaze_rig;
+use gazegrammar::sim::world::setup;
 
 /// The demo's recorder, shared so it can be finished after the run.
 pub type Shared = Rc<RefCell<McapRecorder<BufWriter<File>>>>;
@@ -33,7 +33,7 @@ pub fn create(
     metadata.extend(settings.iter().map(|(k, v)| (k.to_string(), v.clone())));
     let provenance =
         Provenance::read(grammar, objects, actions, metadata).map_err(|e| e.to_string())?;
-    let recorder = create_file(path, machine, &catalog.objects, &gaze_rig(), &provenance)
+    let recorder = create_file(path, machine, &catalog.objects, &setup(), &provenance)
         .map_err(|e| e.to_string())?;
     Ok(Rc::new(RefCell::new(recorder)))
 }

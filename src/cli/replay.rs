@@ -104,6 +104,10 @@ fn print_human(r: &ReplayReport) {
         "replayed {} messages, {:.3} s of session with grammar {} (recorded with {})",
         r.messages, r.duration_s, r.grammar, r.recorded_grammar
     );
+    println!("set-up {}; arm {}", r.setup, r.arm);
+    for t in &r.reloads {
+        println!("grammar reloaded at {t:.3} s");
+    }
     if let Some(d) = &r.divergence {
         println!("diverged after {} equal events:", r.matched);
         print_difference(d);
@@ -123,6 +127,9 @@ fn print_human(r: &ReplayReport) {
             print_difference(d);
         }
     } else {
-        println!("identical: {} engine events as recorded", r.matched);
+        println!(
+            "identical: {} engine events and {} commands as recorded",
+            r.matched, r.commands
+        );
     }
 }

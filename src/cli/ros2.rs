@@ -15,12 +15,18 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 
+use gazegrammar::drivers::sim::SimArmConfig;
+use gazegrammar::perception::depth::DepthError;
+use gazegrammar::perception::gaze3d::GazeRig;
+use gazegrammar::perception::head_pose::PoseLimits;
 use gazegrammar::record::writer::create_file;
 use gazegrammar::record::{McapRecorder, Provenance};
 use gazegrammar::ros2::bridge::RecorderFactory;
+use gazegrammar::ros2::config::{ArmDriver, GloveDriver};
 use gazegrammar::ros2::node::RosNode;
 use gazegrammar::ros2::{Bridge, NodeConfig};
-use gazegrammar::session::{NoRecorder, Recorder};
+use gazegrammar::session::setup::{self, ArmSetup, GloveKind};
+use gazegrammar::session::{NoRecorder, Recorder, Setup};
 
 /// Arguments of `gazegrammar ros2`.
 #[derive(Args, Debug)]
@@ -44,6 +50,27 @@ pub struct Ros2Args {
 
 type Shared = Rc<RefCell<McapRecorder<BufWriter<File>>>>;
 
+/// The set-up the node runs (what `Bridge` builds its session from), for the recording.
+fn node_setup(config: &NodeConfig, rig: &GazeRig) -> Result<Setup, DepthError> {
+    Ok(Setup {
+        version: setup::VERSION,
+        source: "ros2".to_string(),
+        rig: rig.into(),
+        depth: (&config.depth.window()?).into(),
+        head_pose: (&PoseLimits::default()).into(),
+        observer: config.gaze,
+        grasp_calibration: config.grasp_calibration,
+        engine: (&config.engine.engine_config()).into(),
+        arm: match config.devices.arm {
+            ArmDriver::Sim => ArmSetup::twin(SimArmConfig::default()),
+        },
+        glove: match config.devices.glove {
+            GloveDriver::Sim => GloveKind::Sim,
+            GloveDriver::Topics => GloveKind::Topics,
+        },
+    })
+}
+
 /// Runs the node.
 pub fn run(args: &Ros2Args) -> ExitCode {
     let config = match NodeConfig::load(&args.config) {
@@ -64,6 +91,7 @@ pub fn run(args: &Ros2Args) -> ExitCode {
         None => Box::new(|_, _, _| Ok(Box::new(NoRecorder))),
         Some(path) => {
             let (path, files, slot) = (path.clone(), config.grammar.clone(), slot.clone());
+            let config = config.clone();
             Box::new(move |machine, catalog, rig| {
                 let metadata = BTreeMap::from([
                     ("kind".to_string(), "ros2".to_string()),
@@ -72,7 +100,8 @@ pub fn run(args: &Ros2Args) -> ExitCode {
                 let provenance =
                     Provenance::read(&files.grammar, &files.objects, &files.actions, metadata)
                         .map_err(|e| e.to_string())?;
-                let recorder = create_file(&path, machine, &catalog.objects, rig, &provenance)
+                let setup = node_setup(&config, rig).map_err(|e| e.to_string())?;
+                let recorder = create_file(&path, machine, &catalog.objects, &setup, &provenance)
                     .map_err(|e| e.to_string())?;
                 let shared = Rc::new(RefCell::new(recorder));
                 *slot.borrow_mut() = Some(shared.clone());

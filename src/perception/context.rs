@@ -8,7 +8,7 @@
 
 use std::collections::VecDeque;
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::detections::{Classified, DetectionFrame, LabelMap, classify};
@@ -21,7 +21,7 @@ use super::tracking::{Track, Tracker, TrackerConfig, TrackingError};
 const FRAME_HISTORY: usize = 8;
 
 /// Which of several boxes under the gaze is the gazed one.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum OverlapRule {
     /// The box with the smallest area (a cup on the table: the cup).
@@ -32,7 +32,7 @@ pub enum OverlapRule {
 }
 
 /// How gaze is put in context.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ContextConfig {
     /// Detections below this detector confidence are ignored, 0..=1.

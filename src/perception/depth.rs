@@ -113,6 +113,16 @@ impl DepthWindow {
     pub fn size(&self) -> usize {
         self.size
     }
+
+    /// The nearest valid depth, metres.
+    pub fn min_m(&self) -> f64 {
+        self.min_m
+    }
+
+    /// The farthest valid depth, metres.
+    pub fn max_m(&self) -> f64 {
+        self.max_m
+    }
 }
 
 impl<'a> DepthImage<'a> {

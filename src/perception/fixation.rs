@@ -6,13 +6,13 @@
 
 use std::cmp::Ordering;
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::scene::ScenePixel;
 
 /// Angle between two scene pixels as seen from the scene camera; written with a `model`
 /// key, e.g. `{model: uniform, deg_per_px: 0.08}`.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PixelAngle {
     /// The same angular size for every pixel.
@@ -55,7 +55,7 @@ impl PixelAngle {
 }
 
 /// The I-VT filter's configuration.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct IvtConfig {
     /// Velocity above which a sample is a saccade, degrees per second (typically 30).

@@ -2,14 +2,14 @@
 //! motor voltage and fingertip force, with thresholds from a calibration file and hysteresis
 //! so that a signal near a threshold does not make the state flicker.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::grasp::{GloveReading, GraspState};
 use super::yaml::{YamlError, from_yaml};
 
 /// Thresholds, in the calibration file's YAML form (SI units).
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GraspCalibration {
     /// Tendon tension above which the glove counts as closed, N.

@@ -11,14 +11,14 @@
 //! dwell completes, exactly that sample carries the intent; the same dwell then yields
 //! nothing more, and no new dwell starts before `refractory_s` has passed.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::fixation::IvtConfig;
 
 /// How long a dwell must be; written `{samples: 15}` or `{duration_s: 0.25}`.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
-#[serde(try_from = "DwellFile")]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(try_from = "DwellFile", into = "DwellFile")]
 pub enum Dwell {
     /// This many counted samples (the paper: 15).
     Samples(u32),
@@ -27,11 +27,28 @@ pub enum Dwell {
 }
 
 /// The dwell as written in a configuration file: exactly one of the two.
-#[derive(Deserialize)]
+#[derive(Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 struct DwellFile {
+    #[serde(skip_serializing_if = "Option::is_none")]
     samples: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     duration_s: Option<f64>,
+}
+
+impl From<Dwell> for DwellFile {
+    fn from(dwell: Dwell) -> Self {
+        match dwell {
+            Dwell::Samples(n) => DwellFile {
+                samples: Some(n),
+                duration_s: None,
+            },
+            Dwell::DurationS(d) => DwellFile {
+                samples: None,
+                duration_s: Some(d),
+            },
+        }
+    }
 }
 
 impl TryFrom<DwellFile> for Dwell {
@@ -46,7 +63,7 @@ impl TryFrom<DwellFile> for Dwell {
 }
 
 /// What counts as an intent.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct IntentConfig {
     /// The dwell needed.

@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::context::{Context, ContextConfig, ContextConfigError};
@@ -20,7 +20,7 @@ use super::tracking::{Track, TrackingError};
 use super::yaml::{YamlError, from_yaml};
 
 /// The whole configuration of context and intent (the `gaze` section of a session file).
-#[derive(Clone, Copy, Debug, PartialEq, Default, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Default, Deserialize, Serialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ObserverConfig {
     /// Objects, parts, overlaps, time matching, tracking.

@@ -1,7 +1,7 @@
 //! The parts of an object's box: left, middle and right bands across its width, and which
 //! of them is the intent region (the paper: the right-hand third).
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::observation::Region;
@@ -20,8 +20,8 @@ pub struct RegionLayoutError {
 }
 
 /// How a box is cut into regions, as fractions of its width from the left edge.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
-#[serde(try_from = "RegionLayoutFile")]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(try_from = "RegionLayoutFile", into = "RegionLayoutFile")]
 pub struct RegionLayout {
     left_end: f64,
     right_start: f64,
@@ -29,7 +29,7 @@ pub struct RegionLayout {
 }
 
 /// The layout as written in a configuration file.
-#[derive(Deserialize)]
+#[derive(Deserialize, Serialize)]
 #[serde(default, deny_unknown_fields)]
 struct RegionLayoutFile {
     left_end: f64,
@@ -38,7 +38,7 @@ struct RegionLayoutFile {
 }
 
 /// A region's name in configuration files.
-#[derive(Clone, Copy, Deserialize)]
+#[derive(Clone, Copy, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 enum RegionName {
     Left,
@@ -52,6 +52,26 @@ impl From<RegionName> for Region {
             RegionName::Left => Region::Left,
             RegionName::Middle => Region::Middle,
             RegionName::Right => Region::Right,
+        }
+    }
+}
+
+impl From<Region> for RegionName {
+    fn from(region: Region) -> RegionName {
+        match region {
+            Region::Left => RegionName::Left,
+            Region::Middle => RegionName::Middle,
+            Region::Right => RegionName::Right,
+        }
+    }
+}
+
+impl From<RegionLayout> for RegionLayoutFile {
+    fn from(layout: RegionLayout) -> Self {
+        RegionLayoutFile {
+            left_end: layout.left_end,
+            right_start: layout.right_start,
+            intent: layout.intent.into(),
         }
     }
 }

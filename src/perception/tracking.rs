@@ -3,14 +3,14 @@
 //! A box that the detector drops for a frame or two keeps its track (at its last position)
 //! for `memory_s`, so the user's dwell on it is not reset by a flickering detector.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::detections::{ClassInfo, ClassifiedDetection};
 use super::scene::PixelBox;
 
 /// How detections are associated with tracks.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TrackerConfig {
     /// Smallest IoU for a detection to continue a track of the same class.

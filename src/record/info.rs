@@ -1,5 +1,5 @@
-//! What a recording holds: its channels with message counts, the time span, the attachments
-//! and the session's metadata (the grammar it was made with). Streams the file.
+//! What a recording holds: its channels with message counts, the time span, the attachments,
+//! the session's metadata (the grammar it was made with) and its set-up. Streams the file.
 
 use std::collections::BTreeMap;
 use std::io::Read;
@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use super::attachment;
 use super::reader::{Item, RecordingReader};
+use crate::session::Setup;
 
 /// One channel's summary.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -33,6 +34,10 @@ pub struct Info {
     pub attachments: BTreeMap<String, usize>,
     /// The session's metadata.
     pub metadata: BTreeMap<String, String>,
+    /// The stored set-up, if the file has one.
+    pub setup: Option<Setup>,
+    /// Why the stored set-up does not load, if it does not.
+    pub setup_error: Option<String>,
     /// The grammar's name (from the metadata) and its file.
     pub grammar: Option<String>,
     /// The damage that ended the file early, if any.
@@ -75,7 +80,13 @@ pub fn info<R: Read>(source: R) -> Info {
             }
             Ok(Item::Attachment { name, data }) => {
                 if let Some(path) = name.strip_prefix(attachment::GRAMMAR) {
-                    info.grammar = Some(path.to_string());
+                    // The first grammar made the file; later ones are reloads.
+                    info.grammar.get_or_insert_with(|| path.to_string());
+                } else if name == attachment::SETUP {
+                    match Setup::from_yaml(&String::from_utf8_lossy(&data)) {
+                        Ok(s) => info.setup = Some(s),
+                        Err(e) => info.setup_error = Some(e.to_string()),
+                    }
                 }
                 info.attachments.insert(name, data.len());
             }

@@ -4,6 +4,7 @@
 //! memory bounded by one chunk; [`replay`] feeds a recording's inputs through a new session
 //! and compares its decisions; [`info`] summarises a file.
 
+pub mod devices;
 pub mod info;
 pub mod reader;
 pub mod replay;
@@ -25,6 +26,8 @@ pub mod attachment {
     pub const OBJECTS: &str = "objects/";
     /// `actions/<path>`.
     pub const ACTIONS: &str = "actions/";
+    /// The session's set-up ([`Setup`](crate::session::Setup) as YAML).
+    pub const SETUP: &str = "setup.yaml";
     /// The name of the metadata record with the session's configuration.
     pub const SESSION_METADATA: &str = "session";
 }

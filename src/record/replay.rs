@@ -1,32 +1,34 @@
-//! Replay: a recording's inputs (head poses, detections, gaze samples with their depth, and
-//! the glove as it was read) streamed in log-time order through a new session of the same
-//! set-up — perception, the engine, the simulated arm — with the recorded clock. With the
-//! recorded grammar every engine event is compared with the recorded one and the first
-//! difference is a divergence; with another grammar the decisions that differ are listed
-//! (what the grammar would have done instead).
+//! Replay: a recording's inputs (head poses, detections, gaze samples with their depth, the
+//! glove and the arm as they were read) streamed in log-time order through a new session built
+//! from the recording's set-up (`setup.yaml`; the simulator's for a file without one) with the
+//! recorded clock. With the recorded grammar every engine event and every arm or glove command
+//! is compared with the recorded one and the first difference is a divergence; a grammar
+//! reloaded during the session is reloaded at the same point. With another grammar the
+//! decisions that differ are listed (what the grammar would have done instead), the arm being
+//! the UR10 twin started at the recorded initial pose.
 
-use std::cell::RefCell;
 use std::collections::VecDeque;
 use std::io::Read;
-use std::rc::Rc;
 
 use serde::Serialize;
 use thiserror::Error;
 
+use super::devices::{ArmFeed, GloveFeed, ReplayArm, ReplayGlove, ReplayedArm};
 use super::reader::{Item, RecordingReader};
 use super::{attachment, topics};
 use crate::catalog::Catalog;
-use crate::engine::{Event, Glove, GloveError, GloveStatus, InputError};
+use crate::drivers::sim::{SimArm, SimArmConfig};
+use crate::engine::{ArmStatus, Event, GloveStatus, InputError};
 use crate::grammar::{SourceFile, parse, render};
 use crate::machine::{Machine, compile};
-use crate::perception::grasp::GloveReading;
 use crate::ros2msg::builtin_interfaces::to_nanos;
 use crate::ros2msg::convert::ConvertError;
-use crate::ros2msg::convert::engine::{describe, glove_status, kind_name};
+use crate::ros2msg::convert::engine::{
+    action_command, arm_status, describe, glove_status, kind_name, tool_pose,
+};
 use crate::ros2msg::gazegrammar_msgs as gg;
 use crate::ros2msg::{CdrError, decode};
-use crate::session::{NoRecorder, Session};
-use crate::sim::world::{WorldError, session};
+use crate::session::{NoRecorder, Session, Setup, SetupError};
 
 /// Why a replay could not start, or (for a message that does not decode or convert, or an input
 /// the engine refuses) where the file is damaged: the replay stops there and reports it.
@@ -38,9 +40,9 @@ pub enum ReplayError {
     /// The recorded or the given grammar/catalogue does not load.
     #[error("{0}")]
     Setup(String),
-    /// The session could not be built.
-    #[error(transparent)]
-    World(#[from] WorldError),
+    /// The recording's set-up does not load, or the session cannot be built from it.
+    #[error("setup.yaml: {0}")]
+    BadSetup(#[from] SetupError),
     /// A message does not decode.
     #[error("{topic} at {time_s:.3} s: {source}")]
     Cdr {
@@ -113,6 +115,14 @@ pub struct ReplayReport {
     pub messages: u64,
     /// Engine events compared and equal.
     pub matched: u64,
+    /// Arm and glove commands compared and equal (with the recorded grammar).
+    pub commands: u64,
+    /// Which set-up the session was built from.
+    pub setup: String,
+    /// Which arm ran: the recorded one, or the twin for a what-if.
+    pub arm: String,
+    /// Grammar reloads replayed, with their times (seconds, at the message before them).
+    pub reloads: Vec<f64>,
     /// With the recorded grammar: the first divergence.
     pub divergence: Option<Difference>,
     /// With another grammar: the decisions that differ (the first [`MAX_DIFFERENCES`]).
@@ -125,124 +135,72 @@ pub struct ReplayReport {
     pub duration_s: f64,
 }
 
-/// What the glove of a replay reads: the recorded readings and statuses, set before each tick.
-#[derive(Clone, Debug, Default)]
-pub struct GloveFeed(Rc<RefCell<Option<(GloveStatus, GloveReading)>>>);
-
-impl GloveFeed {
-    /// The status and reading of the next poll.
-    pub fn set(&self, status: GloveStatus, reading: GloveReading) {
-        *self.0.borrow_mut() = Some((status, reading));
-    }
-}
-
-/// The glove of a replay: it accepts commands and reports what the recorded glove reported.
-#[derive(Clone, Debug)]
-pub struct ReplayGlove {
-    feed: GloveFeed,
-    status: GloveStatus,
-    reading: GloveReading,
-}
-
-impl ReplayGlove {
-    /// An open glove reading nothing, fed by `feed`.
-    pub fn new(feed: GloveFeed) -> Self {
-        ReplayGlove {
-            feed,
-            status: GloveStatus::Still,
-            reading: GloveReading {
-                time_s: 0.0,
-                tendon_tension: 0.0,
-                motor_voltage: 0.0,
-                fingertip_force: [0.0; 3],
-            },
-        }
-    }
-
-    fn command(&mut self) -> Result<(), GloveError> {
-        if let GloveStatus::Fault(f) = self.status {
-            return Err(GloveError::Faulted(f));
-        }
-        self.status = GloveStatus::Moving;
-        Ok(())
-    }
-}
-
-impl Glove for ReplayGlove {
-    fn close(&mut self, _now_s: f64, force: f64) -> Result<(), GloveError> {
-        if !(0.0..=1.0).contains(&force) {
-            return Err(GloveError::InvalidForce(force));
-        }
-        self.command()
-    }
-
-    fn open(&mut self, _now_s: f64) -> Result<(), GloveError> {
-        self.command()
-    }
-
-    fn poll(&mut self, _now_s: f64) -> Result<GloveStatus, GloveError> {
-        if let Some((status, reading)) = self.feed.0.borrow_mut().take() {
-            self.status = status;
-            self.reading = reading;
-        }
-        Ok(self.status)
-    }
-
-    fn reading(&self) -> GloveReading {
-        self.reading
-    }
-
-    fn status(&self) -> GloveStatus {
-        self.status
-    }
-}
-
-/// The grammar, objects and actions stored in a recording.
+/// The grammar, objects, actions and set-up stored in a recording.
 #[derive(Clone, Debug, Default)]
 struct Sources {
     grammar: Option<SourceFile>,
     objects: Option<SourceFile>,
     actions: Vec<SourceFile>,
+    setup: Option<String>,
 }
 
 impl Sources {
-    fn add(&mut self, name: &str, data: &[u8]) {
-        let file = |path: &str| SourceFile::new(path, String::from_utf8_lossy(data).into_owned());
+    /// Keeps an attachment; true when it is a grammar.
+    fn add(&mut self, name: &str, data: &[u8]) -> bool {
+        let text = || String::from_utf8_lossy(data).into_owned();
+        let file = |path: &str| SourceFile::new(path, text());
         if let Some(path) = name.strip_prefix(attachment::GRAMMAR) {
             self.grammar = Some(file(path));
-        } else if let Some(path) = name.strip_prefix(attachment::OBJECTS) {
+            return true;
+        }
+        if let Some(path) = name.strip_prefix(attachment::OBJECTS) {
             self.objects = Some(file(path));
         } else if let Some(path) = name.strip_prefix(attachment::ACTIONS) {
             self.actions.push(file(path));
+        } else if name == attachment::SETUP {
+            self.setup = Some(text());
         }
+        false
     }
 
-    fn load(
-        &self,
-        grammar: Option<&SourceFile>,
-    ) -> Result<(Machine, Machine, Catalog), ReplayError> {
+    fn catalog(&self) -> Result<Catalog, ReplayError> {
         let objects = self
             .objects
             .clone()
             .ok_or(ReplayError::Missing("objects"))?;
-        let recorded = self
+        Catalog::from_sources(objects, self.actions.clone())
+            .map_err(|ds| ReplayError::Setup(ds.iter().map(render::human).collect()))
+    }
+
+    /// The recorded grammar's machine.
+    fn machine(&self, catalog: &Catalog) -> Result<Machine, ReplayError> {
+        let grammar = self
             .grammar
             .as_ref()
             .ok_or(ReplayError::Missing("grammar"))?;
-        let catalog = Catalog::from_sources(objects, self.actions.clone())
-            .map_err(|ds| ReplayError::Setup(ds.iter().map(render::human).collect()))?;
-        let machine = |file: &SourceFile| {
-            let ast = parse(file).map_err(|d| ReplayError::Setup(render::human(&d)))?;
-            compile(&ast, &catalog)
-                .map_err(|ds| ReplayError::Setup(ds.iter().map(render::human).collect()))
-        };
-        let recorded_machine = machine(recorded)?;
-        let replayed = match grammar {
-            Some(g) => machine(g)?,
-            None => recorded_machine.clone(),
-        };
-        Ok((recorded_machine, replayed, catalog))
+        machine(grammar, catalog)
     }
+
+    /// The set-up given, else the recorded one, else the simulator's; with where it came from.
+    fn setup(&self, given: Option<&Setup>) -> Result<(Setup, String), ReplayError> {
+        Ok(match (given, &self.setup) {
+            (Some(s), _) => (s.clone(), format!("given ({})", s.source)),
+            (None, Some(text)) => {
+                let s = Setup::from_yaml(text)?;
+                let from = format!("recorded ({})", s.source);
+                (s, from)
+            }
+            (None, None) => (
+                crate::sim::world::setup(),
+                "the simulator's (the recording stores none)".to_string(),
+            ),
+        })
+    }
+}
+
+fn machine(file: &SourceFile, catalog: &Catalog) -> Result<Machine, ReplayError> {
+    let ast = parse(file).map_err(|d| ReplayError::Setup(render::human(&d)))?;
+    compile(&ast, catalog).map_err(|ds| ReplayError::Setup(ds.iter().map(render::human).collect()))
 }
 
 /// A what-if keeps this many differences (memory stays bounded; `differing` counts them all).
@@ -251,14 +209,38 @@ pub const MAX_DIFFERENCES: usize = 1000;
 /// Two event times are the same within this, nanoseconds (the recording keeps nanoseconds).
 const SAME_TIME_NS: i64 = 2;
 
+/// The kind of a compared arm or glove command.
+const COMMAND: &str = "ActionCommand";
+
+/// What a replay is asked to do besides reading the file.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ReplayOptions<'a> {
+    /// Replaces the recorded grammar (a what-if).
+    pub grammar: Option<&'a SourceFile>,
+    /// Replaces the recorded set-up (to see what another set-up would have done).
+    pub setup: Option<&'a Setup>,
+}
+
+/// The commands recorded in the current tick (after its glove reading): the devices were
+/// polled before them.
+#[derive(Clone, Copy, Debug, Default)]
+struct TickCommands {
+    arm: bool,
+    glove: bool,
+}
+
 struct Running {
-    session: Session<crate::drivers::sim::SimArm, ReplayGlove, NoRecorder>,
-    feed: GloveFeed,
+    session: Session<ReplayedArm, ReplayGlove, NoRecorder>,
+    setup: Setup,
+    catalog: Catalog,
+    glove: GloveFeed,
+    arm: ArmFeed,
+    what_if: bool,
     recorded: VecDeque<(i64, Decision)>,
     replayed: VecDeque<(i64, Decision)>,
     events: Vec<Event>,
     pending_gaze: Option<crate::perception::eyetracker::GazeSample>,
-    glove_command_ns: Option<i64>,
+    tick: TickCommands,
 }
 
 /// The decisions a what-if compares (the rest follows from them).
@@ -274,6 +256,20 @@ pub fn replay<R: Read>(
     source: R,
     grammar: Option<&SourceFile>,
 ) -> Result<ReplayReport, ReplayError> {
+    replay_with(
+        source,
+        ReplayOptions {
+            grammar,
+            setup: None,
+        },
+    )
+}
+
+/// Replays the recording read from `source` as `options` say.
+pub fn replay_with<R: Read>(
+    source: R,
+    options: ReplayOptions<'_>,
+) -> Result<ReplayReport, ReplayError> {
     let mut reader = RecordingReader::new(source).only(&[
         topics::HEAD_POSE_RAW,
         topics::DETECTIONS_RAW,
@@ -282,6 +278,7 @@ pub fn replay<R: Read>(
         topics::OPERATOR_INPUT,
         topics::EVENT,
         topics::ACTION_COMMAND,
+        topics::GRASP_STATE,
         topics::ROBOT_STATE,
     ]);
     let mut sources = Sources::default();
@@ -297,7 +294,11 @@ pub fn replay<R: Read>(
         };
         let (channel, log_time_ns, data) = match item {
             Item::Attachment { name, data } => {
-                sources.add(&name, &data);
+                let grammar = sources.add(&name, &data);
+                if let (true, Some(run)) = (grammar, running.take()) {
+                    report.reloads.push(report.duration_s);
+                    running = Some(run.reload(&sources)?);
+                }
                 continue;
             }
             Item::Metadata { .. } | Item::Channel(_) => continue,
@@ -308,35 +309,9 @@ pub fn replay<R: Read>(
             } => (channel, log_time_ns, data),
         };
         report.messages += 1;
-        let run = match running.as_mut() {
-            Some(r) => r,
-            None => {
-                let (recorded, replayed, catalog) = sources.load(grammar)?;
-                report.recorded_grammar = recorded.name.clone();
-                report.grammar = replayed.name.clone();
-                report.what_if = grammar.is_some_and(|g| {
-                    sources
-                        .grammar
-                        .as_ref()
-                        .is_none_or(|r| r.text() != g.text())
-                });
-                let feed = GloveFeed::default();
-                let session = session(
-                    replayed,
-                    &catalog,
-                    ReplayGlove::new(feed.clone()),
-                    NoRecorder,
-                )?;
-                running.insert(Running {
-                    session,
-                    feed,
-                    recorded: VecDeque::new(),
-                    replayed: VecDeque::new(),
-                    events: Vec::new(),
-                    pending_gaze: None,
-                    glove_command_ns: None,
-                })
-            }
+        let run = match running {
+            Some(ref mut r) => r,
+            None => running.insert(Running::start(&sources, options, &mut report)?),
         };
         let time_s = log_time_ns as f64 * 1e-9;
         report.duration_s = report.duration_s.max(time_s);
@@ -361,7 +336,118 @@ pub fn replay<R: Read>(
     Ok(report)
 }
 
+/// A command as compared: the primitive, its target and limits, exactly.
+fn command_text(m: &gg::ActionCommand) -> String {
+    let (p, q) = (m.target.position, m.target.orientation);
+    let target = format!(
+        "to [{:?}, {:?}, {:?}] q [{:?}, {:?}, {:?}, {:?}], speed {:?}, acceleration {:?}",
+        p.x, p.y, p.z, q.x, q.y, q.z, q.w, m.speed, m.acceleration
+    );
+    let what = match m.primitive {
+        gg::ActionCommand::PRIMITIVE_MOVE_LINEAR => format!("move_linear {target}"),
+        gg::ActionCommand::PRIMITIVE_ROTATE_TOOL => format!("rotate_tool {target}"),
+        gg::ActionCommand::PRIMITIVE_GLOVE_CLOSE => format!("glove_close force {:?}", m.force),
+        gg::ActionCommand::PRIMITIVE_GLOVE_OPEN => "glove_open".to_string(),
+        gg::ActionCommand::PRIMITIVE_WAIT => format!("wait {:?} s", m.duration_s),
+        other => format!("primitive {other}"),
+    };
+    format!("step {} of {}: {what}", m.step_index, m.action)
+}
+
+fn command_decision(m: &gg::ActionCommand) -> (i64, Decision) {
+    (
+        m.header.stamp.nanos(),
+        Decision {
+            time_s: m.header.stamp.seconds(),
+            kind: COMMAND.to_string(),
+            text: command_text(m),
+            state: String::new(),
+        },
+    )
+}
+
 impl Running {
+    /// The session of the set-up on the recorded devices (the twin for a what-if).
+    fn start(
+        sources: &Sources,
+        options: ReplayOptions<'_>,
+        report: &mut ReplayReport,
+    ) -> Result<Running, ReplayError> {
+        let catalog = sources.catalog()?;
+        let recorded = sources.machine(&catalog)?;
+        let replayed = match options.grammar {
+            Some(g) => machine(g, &catalog)?,
+            None => recorded.clone(),
+        };
+        let what_if = options.grammar.is_some_and(|g| {
+            sources
+                .grammar
+                .as_ref()
+                .is_none_or(|r| r.text() != g.text())
+        });
+        let (setup, from) = sources.setup(options.setup)?;
+        report.recorded_grammar = recorded.name.clone();
+        report.grammar = replayed.name.clone();
+        report.what_if = what_if;
+        report.setup = from;
+        let (glove, arm) = (GloveFeed::default(), ArmFeed::default());
+        let start = setup.arm.initial_tool()?;
+        let default = SimArmConfig::default();
+        let mut twin = SimArm::new(SimArmConfig {
+            initial_joints: setup.arm.initial_joints.unwrap_or(default.initial_joints),
+            ..default
+        });
+        if setup.arm.initial_joints.is_none() {
+            twin.park(&start).map_err(|e| SetupError::Invalid {
+                field: "arm.initial_tool",
+                reason: format!("the UR10 twin cannot start there: {e:?}"),
+            })?;
+        }
+        let devices = if what_if {
+            report.arm = "the UR10 twin from the recorded initial pose (a what-if)".to_string();
+            ReplayedArm::Twin(twin)
+        } else {
+            report.arm = format!("as recorded ({:?})", setup.arm.kind).to_lowercase();
+            ReplayedArm::Recorded(ReplayArm::new(arm.clone(), twin, start))
+        };
+        let session = setup.session(
+            replayed,
+            &catalog,
+            devices,
+            ReplayGlove::new(glove.clone()),
+            NoRecorder,
+        )?;
+        Ok(Running {
+            session,
+            setup,
+            catalog,
+            glove,
+            arm,
+            what_if,
+            recorded: VecDeque::new(),
+            replayed: VecDeque::new(),
+            events: Vec::new(),
+            pending_gaze: None,
+            tick: TickCommands::default(),
+        })
+    }
+
+    /// A new session on the same devices, as the node builds one when its grammar is reloaded:
+    /// the reloaded grammar, or for a what-if the given one again.
+    fn reload(self, sources: &Sources) -> Result<Running, ReplayError> {
+        let machine = if self.what_if {
+            self.session.engine().machine().clone()
+        } else {
+            sources.machine(&self.catalog)?
+        };
+        let (engine, _) = self.session.into_parts();
+        let (arm, glove) = engine.into_devices();
+        let session = self
+            .setup
+            .session(machine, &self.catalog, arm, glove, NoRecorder)?;
+        Ok(Running { session, ..self })
+    }
+
     /// Feeds one message; a divergence ends the replay, an error is damage.
     fn feed(
         &mut self,
@@ -424,26 +510,36 @@ impl Running {
                     },
                 ));
             }
+            topics::GRASP_STATE => self.tick = TickCommands::default(),
             topics::ACTION_COMMAND => {
                 let m: gg::ActionCommand = decode(data).map_err(cdr)?;
-                if matches!(
-                    m.primitive,
+                match m.primitive {
                     gg::ActionCommand::PRIMITIVE_GLOVE_CLOSE
-                        | gg::ActionCommand::PRIMITIVE_GLOVE_OPEN
-                ) {
-                    self.glove_command_ns = Some(m.header.stamp.nanos());
+                    | gg::ActionCommand::PRIMITIVE_GLOVE_OPEN => self.tick.glove = true,
+                    gg::ActionCommand::PRIMITIVE_MOVE_LINEAR
+                    | gg::ActionCommand::PRIMITIVE_ROTATE_TOOL => self.tick.arm = true,
+                    _ => {}
+                }
+                if !self.what_if {
+                    self.recorded.push_back(command_decision(&m));
                 }
             }
             topics::ROBOT_STATE => {
                 let m: gg::RobotState = decode(data).map_err(cdr)?;
                 let t = m.header.stamp.nanos();
-                let mut status = glove_status(&m).map_err(convert)?;
-                // The status is read after the tick; a glove command issued in the tick
-                // started after the poll, which saw the fingers still.
-                if status == GloveStatus::Moving && self.glove_command_ns == Some(t) {
-                    status = GloveStatus::Still;
+                // The state is read after the tick; a command issued in the tick started after
+                // the poll, which saw the device at rest.
+                let mut glove = glove_status(&m).map_err(convert)?;
+                if glove == GloveStatus::Moving && self.tick.glove {
+                    glove = GloveStatus::Still;
                 }
-                self.feed.set(status, (&m.glove).into());
+                let mut arm = arm_status(&m).map_err(convert)?;
+                if arm == ArmStatus::Moving && self.tick.arm {
+                    arm = ArmStatus::Steady;
+                }
+                self.glove.set((glove, (&m.glove).into()));
+                self.arm
+                    .set((arm, tool_pose(&m.tool, "RobotState.tool").map_err(convert)?));
                 self.session
                     .tick(m.time_s, &mut self.events)
                     .map_err(input)?;
@@ -457,10 +553,15 @@ impl Running {
         Ok(None)
     }
 
-    /// Moves the session's new events into the replayed queue.
+    /// Moves the session's new events (and the commands they issue) into the replayed queue.
     fn take_events(&mut self) {
         let machine = self.session.engine().machine();
         for e in self.events.drain(..) {
+            if !self.what_if
+                && let Some(c) = action_command(&e)
+            {
+                self.replayed.push_back(command_decision(&c));
+            }
             self.replayed.push_back((
                 to_nanos(e.time_s),
                 Decision {
@@ -500,8 +601,13 @@ impl Running {
             };
             if same {
                 self.recorded.pop_front();
-                self.replayed.pop_front();
-                report.matched += 1;
+                if let Some((_, d)) = self.replayed.pop_front() {
+                    if d.kind == COMMAND {
+                        report.commands += 1;
+                    } else {
+                        report.matched += 1;
+                    }
+                }
                 continue;
             }
             // Take the earlier side alone when their times differ, both when they agree.

@@ -16,7 +16,6 @@ use super::{LIBRARY, attachment, topics};
 use crate::catalog::Objects;
 use crate::engine::EventKind;
 use crate::machine::{Machine, StateId};
-use crate::perception::gaze3d::GazeRig;
 use crate::ros2msg::builtin_interfaces::to_nanos;
 use crate::ros2msg::convert::{engine as econv, frames, perception as pconv};
 use crate::ros2msg::gazegrammar_msgs as gg;
@@ -24,7 +23,7 @@ use crate::ros2msg::geometry_msgs::PoseStamped;
 use crate::ros2msg::tf2_msgs::TFMessage;
 use crate::ros2msg::vision_msgs::Detection2DArray;
 use crate::ros2msg::{CdrError, Message, encode};
-use crate::session::{Record, Recorder};
+use crate::session::{Record, Recorder, Setup};
 
 /// Why a recording failed.
 #[derive(Debug, Error)]
@@ -35,6 +34,9 @@ pub enum RecordError {
     /// A message could not be encoded.
     #[error("CDR: {0}")]
     Cdr(#[from] CdrError),
+    /// The set-up's rig cannot be used.
+    #[error("set-up: {0}")]
+    Setup(#[from] crate::session::SetupError),
     /// The file could not be created.
     #[error("{path}: {source}")]
     Create {
@@ -71,15 +73,16 @@ pub struct McapRecorder<W: Write + Seek> {
 }
 
 impl<W: Write + Seek> McapRecorder<W> {
-    /// A recorder writing to `out`: header, schemas, channels, the provenance and the fixed
-    /// frames are written at once.
+    /// A recorder writing to `out`: header, schemas, channels, the set-up (`setup.yaml`), the
+    /// provenance and the fixed frames are written at once.
     pub fn create(
         out: W,
         machine: &Machine,
         objects: &Objects,
-        rig: &GazeRig,
+        setup: &Setup,
         provenance: &Provenance,
     ) -> Result<Self, RecordError> {
+        let rig = setup.rig.gaze_rig()?;
         let mut writer = WriteOptions::new()
             .profile("ros2")
             .library(LIBRARY)
@@ -103,14 +106,10 @@ impl<W: Write + Seek> McapRecorder<W> {
             };
             channels.insert(topic, writer.add_channel(schema, topic, "cdr", &qos)?);
         }
-        for (name, text) in &provenance.files {
-            writer.attach(&Attachment {
-                log_time: 0,
-                create_time: 0,
-                name: name.clone(),
-                media_type: "text/plain".to_string(),
-                data: Cow::Borrowed(text.as_bytes()),
-            })?;
+        let yaml = setup.to_yaml();
+        let setup_file = (attachment::SETUP.to_string(), yaml);
+        for (name, text) in std::iter::once(&setup_file).chain(&provenance.files) {
+            attach(&mut writer, 0, name, text)?;
         }
         writer.write_metadata(&mcap::records::Metadata {
             name: attachment::SESSION_METADATA.to_string(),
@@ -122,12 +121,12 @@ impl<W: Write + Seek> McapRecorder<W> {
             machine: machine.clone(),
             objects: objects.clone(),
             state: machine.initial,
-            scene: SceneMarkers::new(*rig),
+            scene: SceneMarkers::new(rig),
             last_markers_s: f64::NEG_INFINITY,
             messages: 0,
             error: None,
         };
-        recorder.write(topics::TF_STATIC, 0.0, &static_frames(rig))?;
+        recorder.write(topics::TF_STATIC, 0.0, &static_frames(&rig))?;
         let camera = pconv::camera_info(0.0, frames::SCENE_CAMERA, &rig.camera);
         recorder.write(topics::CAMERA_INFO, 0.0, &camera)?;
         Ok(recorder)
@@ -261,6 +260,20 @@ impl<W: Write + Seek> McapRecorder<W> {
                 Some(m) => self.write(topics::OPERATOR_INPUT, m.time_s, &m),
                 None => Ok(()),
             },
+            Record::GrammarReloaded {
+                time_s,
+                machine,
+                grammar,
+            } => {
+                self.machine = machine.clone();
+                self.state = machine.initial;
+                let Some(writer) = self.writer.as_mut() else {
+                    return Ok(());
+                };
+                let name = format!("{}{}", attachment::GRAMMAR, grammar.path().display());
+                let time = to_nanos(time_s).max(0) as u64;
+                attach(writer, time, &name, grammar.text())
+            }
             Record::Devices(d) => {
                 self.state = d.state;
                 let devices = econv::Devices {
@@ -294,6 +307,23 @@ impl<W: Write + Seek> McapRecorder<W> {
             }
         }
     }
+}
+
+/// Writes a text attachment with its log time, nanoseconds.
+fn attach<W: Write + Seek>(
+    writer: &mut Writer<W>,
+    log_time: u64,
+    name: &str,
+    text: &str,
+) -> Result<(), RecordError> {
+    writer.attach(&Attachment {
+        log_time,
+        create_time: log_time,
+        name: name.to_string(),
+        media_type: "text/plain".to_string(),
+        data: Cow::Borrowed(text.as_bytes()),
+    })?;
+    Ok(())
 }
 
 impl<W: Write + Seek> Recorder for McapRecorder<W> {
@@ -344,7 +374,7 @@ pub fn create_file(
     path: &std::path::Path,
     machine: &Machine,
     objects: &Objects,
-    rig: &GazeRig,
+    setup: &Setup,
     provenance: &Provenance,
 ) -> Result<McapRecorder<std::io::BufWriter<std::fs::File>>, RecordError> {
     let failed = |source| RecordError::Create {
@@ -359,7 +389,7 @@ pub fn create_file(
         std::io::BufWriter::new(file),
         machine,
         objects,
-        rig,
+        setup,
         provenance,
     )
 }

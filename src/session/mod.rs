@@ -5,9 +5,11 @@
 
 mod depth_roi;
 mod recorder;
+pub mod setup;
 
 pub use depth_roi::DepthRoi;
 pub use recorder::{Devices, NoRecorder, Record, Recorder};
+pub use setup::{Setup, SetupError};
 
 use crate::engine::{Arm, Engine, Event, Glove, Input, InputError};
 use crate::perception::Observation;

@@ -5,7 +5,8 @@ use std::rc::Rc;
 
 use super::DepthRoi;
 use crate::engine::{ArmStatus, Event, GloveStatus, Pose};
-use crate::machine::StateId;
+use crate::grammar::SourceFile;
+use crate::machine::{Machine, StateId};
 use crate::perception::Observation;
 use crate::perception::detections::DetectionFrame;
 use crate::perception::eyetracker::GazeSample;
@@ -53,6 +54,16 @@ pub enum Record<'a> {
     Devices(&'a Devices),
     /// A fault, emergency stop or reset given to [`Session::handle`](super::Session::handle).
     Input(&'a crate::engine::Input),
+    /// The grammar was reloaded: from `time_s` on a new session runs `machine` (from its
+    /// initial state, on the same devices), compiled from `grammar`.
+    GrammarReloaded {
+        /// When, seconds.
+        time_s: f64,
+        /// The new machine.
+        machine: &'a Machine,
+        /// Its grammar text.
+        grammar: &'a SourceFile,
+    },
 }
 
 /// The devices after a control-loop tick.

@@ -19,18 +19,17 @@ use crate::drivers::sim::{
     ArmCommand, GloveCommand, HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig,
 };
 use crate::engine::{
-    Aabb, Arm, Engine, EngineConfig, EngineError, Event, EventKind, Glove, KeepOut, SafetyLimits,
+    Aabb, Arm, Engine, EngineConfig, Event, EventKind, Glove, KeepOut, SafetyLimits,
 };
 use crate::machine::Machine;
 use crate::perception::camera::Method;
-use crate::perception::depth::DepthWindow;
-use crate::perception::detections::LabelMap;
 use crate::perception::frames::{Base, Point3};
 use crate::perception::gaze3d::GazeRig;
-use crate::perception::grasp_classifier::{GraspCalibration, GraspClassifier};
-use crate::perception::head_pose::{HeadTrack, PoseLimits};
-use crate::perception::observer::{Observer, ObserverConfig};
-use crate::session::{NoRecorder, Recorder, Session};
+use crate::perception::grasp_classifier::GraspCalibration;
+use crate::perception::head_pose::PoseLimits;
+use crate::perception::observer::ObserverConfig;
+use crate::session::setup::{ArmSetup, DepthSetup, GloveKind};
+use crate::session::{NoRecorder, Recorder, Session, Setup, SetupError};
 
 /// The simulation's time step: one gaze sample, seconds.
 pub const STEP_S: f64 = 1.0 / eye::RATE_HZ;
@@ -54,12 +53,9 @@ pub enum WorldError {
     /// The scene needs classes the catalogue lacks.
     #[error(transparent)]
     Scene(#[from] SceneError),
-    /// The engine refused its configuration or machine.
-    #[error("engine: {0:?}")]
-    Engine(EngineError),
-    /// The observer or depth configuration is invalid.
-    #[error("configuration: {0}")]
-    Config(String),
+    /// The set-up cannot be used (the engine refused its configuration or machine).
+    #[error(transparent)]
+    Setup(#[from] SetupError),
     /// The engine refused an input (a bug of the simulator's clock).
     #[error("input refused: {0}")]
     Input(#[from] crate::engine::InputError),
@@ -479,24 +475,29 @@ pub fn session<G: Glove, R: Recorder>(
     recorder: R,
 ) -> Result<Session<SimArm, G, R>, WorldError> {
     let arm = SimArm::new(SimArmConfig::default());
-    let engine = Engine::new(machine, catalog.clone(), engine_config(), arm, glove)
-        .map_err(WorldError::Engine)?;
-    let labels = LabelMap::from_objects(&catalog.objects)
-        .map_err(|e| WorldError::Config(format!("{e:?}")))?;
-    let observer = Observer::new(&ObserverConfig::default(), labels)
-        .map_err(|e| WorldError::Config(e.to_string()))?;
-    let rig = gaze_rig();
-    let window = DepthWindow::new(5, 0.1, 5.0).map_err(|e| WorldError::Config(e.to_string()))?;
-    let classifier = GraspClassifier::new(grasp_calibration());
-    Ok(Session::new(
-        observer,
-        rig,
-        HeadTrack::new(PoseLimits::default()),
-        window,
-        classifier,
-        engine,
-        recorder,
-    ))
+    Ok(setup().session(machine, catalog, arm, glove, recorder)?)
+}
+
+/// The simulated set-up as a recording stores it: the rig, the observer, the classifier and
+/// the engine's configuration of [`World`], the UR10 twin at its initial joints, the
+/// simulated glove.
+pub fn setup() -> Setup {
+    Setup {
+        version: crate::session::setup::VERSION,
+        source: "sim".to_string(),
+        rig: (&gaze_rig()).into(),
+        depth: DepthSetup {
+            window_px: 5,
+            min_m: 0.1,
+            max_m: 5.0,
+        },
+        head_pose: (&PoseLimits::default()).into(),
+        observer: ObserverConfig::default(),
+        grasp_calibration: grasp_calibration(),
+        engine: (&engine_config()).into(),
+        arm: ArmSetup::twin(SimArmConfig::default()),
+        glove: GloveKind::Sim,
+    }
 }
 
 /// The simulated rig: the scene camera on the head, the world and the robot base.

@@ -55,7 +55,7 @@ pub fn record_with_stop(name: &str) -> PathBuf {
     use gazegrammar::record::Provenance;
     use gazegrammar::record::writer::create_file;
     use gazegrammar::sim::setup::load_assist;
-    use gazegrammar::sim::world::gaze_rig;
+    use gazegrammar::sim::world::setup;
     use gazegrammar::sim::{Noise, SimConfig, Task, World};
 
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -69,8 +69,7 @@ pub fn record_with_stop(name: &str) -> PathBuf {
     )
     .unwrap();
     let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}.mcap"));
-    let recorder =
-        create_file(&path, &machine, &catalog.objects, &gaze_rig(), &provenance).unwrap();
+    let recorder = create_file(&path, &machine, &catalog.objects, &setup(), &provenance).unwrap();
     let shared = Rc::new(RefCell::new(recorder));
     let config = SimConfig {
         seed: 3,

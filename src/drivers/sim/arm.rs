@@ -166,6 +166,17 @@ impl SimArm {
         }
     }
 
+    /// Puts the arm at rest at `pose`, with the joints nearest the current ones (to start at
+    /// or follow a pose another arm reported).
+    pub fn park(&mut self, pose: &Pose) -> Result<(), Unreachable> {
+        let joints = self.solve_near(pose, &self.joints)?;
+        self.joints = joints;
+        self.pose = tcp_pose(&self.config, &joints);
+        self.motion = None;
+        self.status = ArmStatus::Steady;
+        Ok(())
+    }
+
     /// The joint angles at the last poll, radians.
     pub fn joints(&self) -> Joints {
         self.joints

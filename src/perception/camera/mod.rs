@@ -55,8 +55,9 @@ pub const MAX_INVERSION_RESIDUAL_PX: f64 = 1e-3;
 /// How many samples [`CameraModel::deproject_batch`] computes together.
 pub const BATCH_LANES: usize = 4;
 
-/// Which deprojection to use.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// Which deprojection to use (written `pinhole` or `paper-fov`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Method {
     /// The calibrated camera model (intrinsics + distortion), depth as z. The default.
     #[default]

@@ -243,6 +243,48 @@ pub fn robot_state(
     }
 }
 
+/// The arm's status in a robot state (a fault by its name, e.g. `ProtectiveStop`; an unknown
+/// name is a controller fault).
+pub fn arm_status(m: &gg::RobotState) -> Result<ArmStatus, ConvertError> {
+    use crate::engine::ArmFault::*;
+    match m.arm_status {
+        gg::RobotState::ARM_STEADY => Ok(ArmStatus::Steady),
+        gg::RobotState::ARM_MOVING => Ok(ArmStatus::Moving),
+        gg::RobotState::ARM_FAULT => Ok(ArmStatus::Fault(
+            [
+                ProtectiveStop,
+                EmergencyStop,
+                JointLimit,
+                JointSpeedLimit,
+                Singularity,
+                ConnectionLost,
+            ]
+            .into_iter()
+            .find(|f| m.arm_fault == format!("{f:?}"))
+            .unwrap_or(Controller),
+        )),
+        value => Err(ConvertError::UnknownValue {
+            field: "RobotState.arm_status",
+            value,
+        }),
+    }
+}
+
+/// A tool pose from its message, components exactly as written (the quaternion must be a
+/// unit one within 1e-6).
+pub fn tool_pose(m: &PoseMsg, field: &'static str) -> Result<Pose, ConvertError> {
+    let (p, q) = (m.position, m.orientation);
+    let q = nalgebra::Quaternion::new(q.w, q.x, q.y, q.z);
+    let finite = [p.x, p.y, p.z].iter().all(|v| v.is_finite());
+    if !finite || !q.coords.iter().all(|v| v.is_finite()) || (q.norm() - 1.0).abs() > 1e-6 {
+        return Err(ConvertError::BadPose(field));
+    }
+    Ok(Pose::new(
+        crate::perception::frames::Point3::new(p.x, p.y, p.z),
+        nalgebra::UnitQuaternion::new_unchecked(q),
+    ))
+}
+
 /// The glove's status in a robot state (a fault by its name: `Actuator`, `ConnectionLost`).
 pub fn glove_status(m: &gg::RobotState) -> Result<GloveStatus, ConvertError> {
     use crate::engine::GloveFault;

@@ -25,6 +25,9 @@ pub enum ConvertError {
     /// A depth image that is not `16UC1` little-endian of its stated size.
     #[error("depth image: {0}")]
     BadDepthImage(String),
+    /// A pose that is not finite or whose quaternion is not a unit one.
+    #[error("{0}: not a finite pose with a unit quaternion")]
+    BadPose(&'static str),
     /// An enumeration value the message type does not define.
     #[error("{field} = {value} is not defined")]
     UnknownValue {
