@@ -265,7 +265,7 @@ fn another_labs_session_replays_with_its_set_up_and_not_with_the_simulators() {
     let d = control.divergence.expect("the simulator's set-up diverges");
     assert!(d.recorded.is_some() || d.replayed.is_some());
     // A what-if runs the twin from the recorded initial pose.
-    let grammar = SourceFile::read(&root().join("tests/record/no_pour.grammar")).unwrap();
+    let grammar = SourceFile::read(root().join("tests/record/no_pour.grammar")).unwrap();
     let what_if = replay(open(), Some(&grammar)).unwrap();
     assert!(
         what_if.what_if && what_if.arm.contains("twin"),
