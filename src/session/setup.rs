@@ -100,20 +100,10 @@ pub struct RigSetup {
 
 /// A camera's intrinsics and distortion.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct CameraSetup {
-    /// Image width, pixels.
-    pub width: u32,
-    /// Image height, pixels.
-    pub height: u32,
-    /// Focal lengths, pixels.
-    pub fx: f64,
-    /// Vertical focal length, pixels.
-    pub fy: f64,
-    /// Principal point, pixels.
-    pub ppx: f64,
-    /// Principal point row, pixels.
-    pub ppy: f64,
+    /// Image size, focal lengths and principal point, pixels.
+    #[serde(flatten)]
+    pub intrinsics: Intrinsics,
     /// The distortion model.
     pub distortion: DistortionSetup,
 }
@@ -179,11 +169,11 @@ pub struct BoxSetup {
 
 /// A keep-out zone.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct KeepOutSetup {
     /// Its name.
     pub name: String,
     /// Its box.
+    #[serde(flatten)]
     pub zone: BoxSetup,
 }
 
@@ -194,6 +184,7 @@ pub struct EngineSetup {
     /// The tool stays inside.
     pub workspace: BoxSetup,
     /// The tool stays out.
+    #[serde(default)]
     pub keep_outs: Vec<KeepOutSetup>,
     /// Tool speed limit, m/s.
     pub max_speed_m_s: f64,
@@ -371,10 +362,9 @@ impl Transform {
     }
 }
 
-impl From<&GazeRig> for RigSetup {
-    fn from(rig: &GazeRig) -> Self {
-        let i = rig.camera.intrinsics();
-        let distortion = match *rig.camera.distortion() {
+impl From<Distortion> for DistortionSetup {
+    fn from(d: Distortion) -> Self {
+        match d {
             Distortion::None => DistortionSetup::None,
             Distortion::BrownConrady(coefficients) => {
                 DistortionSetup::BrownConrady { coefficients }
@@ -385,16 +375,33 @@ impl From<&GazeRig> for RigSetup {
             Distortion::KannalaBrandt4(coefficients) => {
                 DistortionSetup::KannalaBrandt4 { coefficients }
             }
-        };
+        }
+    }
+}
+
+impl From<DistortionSetup> for Distortion {
+    fn from(d: DistortionSetup) -> Self {
+        match d {
+            DistortionSetup::None => Distortion::None,
+            DistortionSetup::BrownConrady { coefficients } => {
+                Distortion::BrownConrady(coefficients)
+            }
+            DistortionSetup::InverseBrownConrady { coefficients } => {
+                Distortion::InverseBrownConrady(coefficients)
+            }
+            DistortionSetup::KannalaBrandt4 { coefficients } => {
+                Distortion::KannalaBrandt4(coefficients)
+            }
+        }
+    }
+}
+
+impl From<&GazeRig> for RigSetup {
+    fn from(rig: &GazeRig) -> Self {
         RigSetup {
             camera: CameraSetup {
-                width: i.width,
-                height: i.height,
-                fx: i.fx,
-                fy: i.fy,
-                ppx: i.ppx,
-                ppy: i.ppy,
-                distortion,
+                intrinsics: *rig.camera.intrinsics(),
+                distortion: (*rig.camera.distortion()).into(),
             },
             method: rig.method,
             camera_to_head: Transform::of(&rig.camera_to_head),
@@ -407,28 +414,8 @@ impl RigSetup {
     /// The gaze rig (the camera model checked).
     pub fn gaze_rig(&self) -> Result<GazeRig, SetupError> {
         let c = &self.camera;
-        let distortion = match c.distortion {
-            DistortionSetup::None => Distortion::None,
-            DistortionSetup::BrownConrady { coefficients } => {
-                Distortion::BrownConrady(coefficients)
-            }
-            DistortionSetup::InverseBrownConrady { coefficients } => {
-                Distortion::InverseBrownConrady(coefficients)
-            }
-            DistortionSetup::KannalaBrandt4 { coefficients } => {
-                Distortion::KannalaBrandt4(coefficients)
-            }
-        };
-        let intrinsics = Intrinsics {
-            width: c.width,
-            height: c.height,
-            fx: c.fx,
-            fy: c.fy,
-            ppx: c.ppx,
-            ppy: c.ppy,
-        };
         Ok(GazeRig {
-            camera: CameraModel::new(intrinsics, distortion)
+            camera: CameraModel::new(c.intrinsics, c.distortion.into())
                 .map_err(|e| invalid("rig.camera", e))?,
             method: self.method,
             camera_to_head: self.camera_to_head.isometry("rig.camera_to_head")?,
@@ -488,10 +475,10 @@ impl From<&Aabb> for BoxSetup {
 
 impl BoxSetup {
     fn aabb(&self) -> Aabb {
-        Aabb {
-            min: Point3::from_vector(Vector3::from(self.min_m)),
-            max: Point3::from_vector(Vector3::from(self.max_m)),
-        }
+        Aabb::new(
+            Point3::from_vector(Vector3::from(self.min_m)),
+            Point3::from_vector(Vector3::from(self.max_m)),
+        )
     }
 }
 
@@ -570,7 +557,7 @@ impl ArmSetup {
 impl std::fmt::Display for Setup {
     /// A few lines for `gazegrammar info`: who ran it, the rig, the devices, the workspace.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let c = &self.rig.camera;
+        let c = &self.rig.camera.intrinsics;
         let [x, y, z] = self.rig.world_to_base.translation_m;
         let [hx, hy, hz] = self.rig.camera_to_head.translation_m;
         let (w, e) = (&self.engine.workspace, &self.engine);
@@ -582,12 +569,7 @@ impl std::fmt::Display for Setup {
             c.height,
             c.fx,
             c.fy,
-            match c.distortion {
-                DistortionSetup::None => "none",
-                DistortionSetup::BrownConrady { .. } => "brown_conrady",
-                DistortionSetup::InverseBrownConrady { .. } => "inverse_brown_conrady",
-                DistortionSetup::KannalaBrandt4 { .. } => "kannala_brandt4",
-            },
+            Distortion::from(self.rig.camera.distortion).name(),
             self.rig.method
         )?;
         writeln!(
@@ -596,9 +578,9 @@ impl std::fmt::Display for Setup {
         )?;
         writeln!(
             f,
-            "arm {:?}, glove {:?}; workspace {:?}..{:?} m, {} keep-outs, ≤ {} m/s",
-            self.arm.kind,
-            self.glove,
+            "arm {}, glove {}; workspace {:?}..{:?} m, {} keep-outs, ≤ {} m/s",
+            format!("{:?}", self.arm.kind).to_lowercase(),
+            format!("{:?}", self.glove).to_lowercase(),
             w.min_m,
             w.max_m,
             e.keep_outs.len(),

@@ -32,7 +32,8 @@ impl Pixel {
 }
 
 /// Focal lengths and principal point, in pixels, and the image size.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Intrinsics {
     /// Image width, pixels.
     pub width: u32,
