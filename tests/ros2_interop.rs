@@ -414,6 +414,7 @@ fn pick_and_place_over_dds_with_cyclone_on_loopback_only() {
     check_gaze_points(&recorded, &result);
     check_events(&recorded, &result);
     check_recording(&python, &dir.join("node.mcap"));
+    check_replay(&dir.join("node.mcap"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -477,6 +478,25 @@ fn check_recording(python: &Path, file: &Path) {
     let (transitions, points) = text.trim().split_once(' ').unwrap();
     assert_eq!(transitions, "idle->vessel,vessel->idle");
     assert!(points.parse::<usize>().unwrap() > 500, "{text}");
+}
+
+/// The node's recording replays from its stored set-up with every decision as it was made.
+fn check_replay(file: &Path) {
+    let out = Command::new(env!("CARGO_BIN_EXE_gazegrammar"))
+        .arg("replay")
+        .arg(file)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    let report: Value = serde_json::from_slice(&out.stdout).unwrap_or_default();
+    assert!(
+        out.status.success(),
+        "{report}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(report["setup"], "recorded (ros2)");
+    assert!(report["matched"].as_u64().unwrap_or(0) > 10, "{report}");
+    assert!(report["commands"].as_u64().unwrap_or(0) > 0, "{report}");
 }
 
 /// The node's own notices on the event topic.
