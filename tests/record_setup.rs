@@ -386,6 +386,49 @@ fn pours(commands: &[gg::ActionCommand], after_s: f64) -> usize {
         .count()
 }
 
+/// The demo as a file made before set-ups were stored: the same records, no `setup.yaml`.
+fn demo_without_setup() -> Vec<u8> {
+    let bytes = std::fs::read(demo()).unwrap();
+    let mut out = std::io::Cursor::new(Vec::new());
+    let mut writer = mcap::WriteOptions::new()
+        .profile("ros2")
+        .create(&mut out)
+        .unwrap();
+    for item in RecordingReader::new(bytes.as_slice()) {
+        if let Item::Attachment { name, data } = item.unwrap()
+            && name != "setup.yaml"
+        {
+            let attachment = mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name,
+                media_type: "text/plain".to_string(),
+                data: data.into(),
+            };
+            writer.attach(&attachment).unwrap();
+        }
+    }
+    for message in mcap::MessageStream::new(&bytes).unwrap() {
+        writer.write(&message.unwrap()).unwrap();
+    }
+    writer.finish().unwrap();
+    drop(writer);
+    out.into_inner()
+}
+
+#[test]
+fn a_recording_without_a_set_up_replays_with_the_simulators_and_says_so() {
+    let bytes = demo_without_setup();
+    let summary = info(bytes.as_slice());
+    assert_eq!((summary.setup, summary.setup_error), (None, None));
+    let report = replay(bytes.as_slice(), None).unwrap();
+    assert!(report.divergence.is_none(), "{:?}", report.divergence);
+    assert!(report.damage.is_none(), "{:?}", report.damage);
+    assert_eq!(report.setup, "the simulator's (the recording stores none)");
+    let recorded = info(BufReader::new(File::open(demo()).unwrap()));
+    assert_eq!(report.matched, recorded.channels["/engine/event"].messages);
+}
+
 /// A file with the demo's grammar, objects and actions, `setup` as its `setup.yaml`, and one
 /// message (a replay reads the set-up at the first message).
 fn with_setup(setup: &[u8]) -> Vec<u8> {
