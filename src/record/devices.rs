@@ -109,13 +109,15 @@ impl Glove for ReplayGlove {
 
 /// The arm of a replay with the recorded grammar: it accepts commands (the replay compares
 /// them with the recorded ones) and reports the recorded status and tool pose. Whether a pose
-/// can be reached is asked of the UR10 kinematics at the recorded pose (a twin parked there).
+/// can be reached is asked of the UR10 kinematics at the recorded pose (a twin parked there
+/// when a plan is checked, with the joints nearest the last parking).
 #[derive(Clone, Debug)]
 pub struct ReplayArm {
     feed: ArmFeed,
     status: ArmStatus,
     pose: Pose,
-    reach: SimArm,
+    /// The twin, and whether it is parked at `pose`.
+    reach: RefCell<(SimArm, bool)>,
 }
 
 impl ReplayArm {
@@ -125,7 +127,7 @@ impl ReplayArm {
             feed,
             status: ArmStatus::Steady,
             pose,
-            reach,
+            reach: RefCell::new((reach, false)),
         }
     }
 
@@ -159,8 +161,7 @@ impl Arm for ReplayArm {
             self.status = status;
             if pose != self.pose {
                 self.pose = pose;
-                // A pose the kinematics cannot place keeps the last placed one.
-                let _ = self.reach.park(&pose);
+                self.reach.get_mut().1 = false;
             }
         }
         Ok(self.status)
@@ -175,11 +176,18 @@ impl Arm for ReplayArm {
     }
 
     fn check_reachable(&self, target: &Pose) -> Result<(), ArmError> {
-        self.reach.check_reachable_from(&self.pose, target)
+        self.check_reachable_from(&self.pose, target)
     }
 
     fn check_reachable_from(&self, from: &Pose, to: &Pose) -> Result<(), ArmError> {
-        self.reach.check_reachable_from(from, to)
+        let mut reach = self.reach.borrow_mut();
+        let (twin, parked) = &mut *reach;
+        if !*parked {
+            // A pose the kinematics cannot place keeps the last placed one.
+            let _ = twin.park(&self.pose);
+            *parked = true;
+        }
+        twin.check_reachable_from(from, to)
     }
 
     fn clear_fault(&mut self, _now_s: f64) -> Result<(), ArmError> {
