@@ -32,7 +32,8 @@ impl Pixel {
 }
 
 /// Focal lengths and principal point, in pixels, and the image size.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Intrinsics {
     /// Image width, pixels.
     pub width: u32,
@@ -55,8 +56,9 @@ pub const MAX_INVERSION_RESIDUAL_PX: f64 = 1e-3;
 /// How many samples [`CameraModel::deproject_batch`] computes together.
 pub const BATCH_LANES: usize = 4;
 
-/// Which deprojection to use.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// Which deprojection to use (written `pinhole` or `paper-fov`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Method {
     /// The calibrated camera model (intrinsics + distortion), depth as z. The default.
     #[default]
