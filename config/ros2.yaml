@@ -35,6 +35,8 @@ topics:
   markers: {name: ~/markers}
   tf: {name: /tf}
   glove_command: {name: /glove/command}
+  arm_state: {name: /arm/state}
+  arm_command: {name: /arm/command}
 
 frames: {base: base, world: world, head: head}
 
@@ -47,8 +49,10 @@ rig:
 
 depth: {window_px: 5, min_m: 0.1, max_m: 5.0}
 
-# No new plans while the newest input is older than this at a gaze sample, milliseconds.
-staleness_ms: {head_pose: 100, detections: 500, glove: 250}
+# No new plans while the newest input is older than this at a gaze sample, milliseconds
+# (glove and arm: only when driven through topics). An arm state older than `arm` during a
+# motion is a lost arm: the plan stops.
+staleness_ms: {head_pose: 100, detections: 500, glove: 250, arm: 100}
 
 grasp_calibration:
   closed_tension_n: 2.0
@@ -71,6 +75,21 @@ engine:
   position_tolerance_m: 0.001
   angle_tolerance_rad: 0.001
 
-# arm: sim (the in-process UR10 twin); glove: sim | topics (commands on
-# topics.glove_command, state from topics.glove_state).
+# arm: sim    the in-process UR10 twin;
+#      ur     the built-in UR10 driver (RTDE, URScript, dashboard) on the controller of the
+#             `ur` section below;
+#      topics an arm driver node: every step that passed the safety layer goes out on
+#             topics.arm_command (gazegrammar_msgs/ActionCommand, step_index = the command's
+#             sequence number), its gazegrammar_msgs/ArmState comes back on topics.arm_state;
+#             reach is checked on the UR10 kinematic twin from the last reported pose.
+# glove: sim | topics (commands on topics.glove_command, state from topics.glove_state).
 devices: {arm: sim, glove: topics}
+
+# The UR controller for `arm: ur` (ports default to 30004 RTDE, 30002 secondary, 29999
+# dashboard; frequency_hz 125 for a CB3, 500 for an e-Series).
+# ur:
+#   host: 192.168.1.10
+#   frequency_hz: 125
+#   io_timeout_ms: 500
+#   tcp_offset: [0, 0, 0, 0, 0, 0]
+#   power_up: false

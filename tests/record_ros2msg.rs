@@ -162,6 +162,7 @@ fn every_type_matches_its_msg_file_and_embeds_its_dependencies() {
         Transition,
         EngineEvent,
         ActionCommand,
+        ArmState,
         ActionResult,
         GloveReading,
         GraspState,

@@ -8,7 +8,7 @@
 
 use crate::catalog::Catalog;
 use crate::drivers::sim::{SimArm, SimArmConfig, SimGlove, SimGloveConfig};
-use crate::engine::{Arm, Engine, Event, EventKind, Glove, GloveError, GloveStatus, Input};
+use crate::engine::{Arm, Engine, Event, EventKind, Glove, GloveStatus, Input};
 use crate::machine::{Machine, StateId};
 use crate::perception::camera::Method;
 use crate::perception::depth::DepthWindow;
@@ -16,7 +16,6 @@ use crate::perception::detections::{DetectionFrame, LabelMap};
 use crate::perception::eyetracker::GazeSample;
 use crate::perception::frames::{Base, Point3};
 use crate::perception::gaze3d::GazeRig;
-use crate::perception::grasp::GloveReading;
 use crate::perception::grasp_classifier::GraspClassifier;
 use crate::perception::head_pose::{HeadTrack, PoseLimits, PoseSample};
 use crate::perception::observer::Observer;
@@ -31,55 +30,15 @@ use crate::ros2msg::vision_msgs::Detection2DArray;
 use crate::ros2msg::visualization_msgs::MarkerArray;
 use crate::session::{DepthRoi, NoRecorder, Recorder, Session};
 
+use super::arm::TopicArmHandle;
 use super::check::{Checked, check};
-use super::config::{GloveDriver, NodeConfig};
+use super::config::NodeConfig;
+use super::devices::{NodeArm, NodeDevices, NodeGlove};
 use super::error::NodeError;
-use super::gate::Gate;
-use super::glove::{TopicGlove, TopicGloveHandle};
+use super::gate::{Gate, Watched};
+use super::glove::TopicGloveHandle;
 use super::inputs::{camera_model, depth_roi};
 use super::viz;
-
-/// The glove the node drives: the in-process twin or the glove node behind topics.
-#[derive(Debug)]
-pub enum NodeGlove {
-    /// `drivers::sim`.
-    Sim(Box<SimGlove>),
-    /// Over ROS topics.
-    Topic(TopicGlove),
-}
-
-impl NodeGlove {
-    fn inner(&self) -> &dyn Glove {
-        match self {
-            NodeGlove::Sim(g) => g.as_ref(),
-            NodeGlove::Topic(g) => g,
-        }
-    }
-    fn inner_mut(&mut self) -> &mut dyn Glove {
-        match self {
-            NodeGlove::Sim(g) => g.as_mut(),
-            NodeGlove::Topic(g) => g,
-        }
-    }
-}
-
-impl Glove for NodeGlove {
-    fn close(&mut self, now_s: f64, force: f64) -> Result<(), GloveError> {
-        self.inner_mut().close(now_s, force)
-    }
-    fn open(&mut self, now_s: f64) -> Result<(), GloveError> {
-        self.inner_mut().open(now_s)
-    }
-    fn poll(&mut self, now_s: f64) -> Result<GloveStatus, GloveError> {
-        self.inner_mut().poll(now_s)
-    }
-    fn reading(&self) -> GloveReading {
-        self.inner().reading()
-    }
-    fn status(&self) -> GloveStatus {
-        self.inner().status()
-    }
-}
 
 /// One message the node publishes, by topic.
 #[derive(Clone, Debug, PartialEq)]
@@ -100,16 +59,18 @@ pub enum Output {
     Tf(TFMessage),
     /// On `glove_command`.
     GloveCommand(gg::ActionCommand),
+    /// On `arm_command`.
+    ArmCommand(gg::ActionCommand),
 }
 
-type NodeSession<R> = Session<SimArm, NodeGlove, R>;
+type NodeSession<R> = Session<NodeArm, NodeGlove, R>;
 
 /// Makes the session's recorder once the machine, catalogue and gaze rig are known.
 pub type RecorderFactory<R> = Box<dyn FnOnce(&Machine, &Catalog, &GazeRig) -> Result<R, String>>;
 
 /// The parts a session is built from once the camera is known.
 struct Parts<R> {
-    arm: SimArm,
+    arm: NodeArm,
     glove: NodeGlove,
     recorder: R,
 }
@@ -122,6 +83,7 @@ pub struct Bridge<R: Recorder = NoRecorder> {
     parts: Option<Parts<RecorderFactory<R>>>,
     session: Option<NodeSession<R>>,
     glove: Option<TopicGloveHandle>,
+    arm: Option<TopicArmHandle>,
     rig: Option<GazeRig>,
     camera_info: Option<CameraInfo>,
     depth: Option<DepthRoi>,
@@ -132,34 +94,31 @@ pub struct Bridge<R: Recorder = NoRecorder> {
 }
 
 impl<R: Recorder> Bridge<R> {
-    /// A bridge running the checked grammar of `config` (refused if it fails the check),
-    /// recording to what `recorder` makes when the session starts.
+    /// A bridge running the checked grammar of `config` (refused if it fails the check) on
+    /// the configured devices (the UR controller is connected here), recording to what
+    /// `recorder` makes when the session starts.
     pub fn new(config: NodeConfig, recorder: RecorderFactory<R>) -> Result<Self, NodeError> {
         let Checked {
             machine, catalog, ..
         } = check(&config.grammar, config.deny_warnings).map_err(NodeError::Grammar)?;
-        let (glove, handle) = match config.devices.glove {
-            GloveDriver::Sim => (
-                NodeGlove::Sim(Box::new(SimGlove::new(SimGloveConfig::default()))),
-                None,
-            ),
-            GloveDriver::Topics => {
-                let (glove, handle) = TopicGlove::new();
-                (NodeGlove::Topic(glove), Some(handle))
-            }
+        let devices = NodeDevices::build(&config)?;
+        let watched = Watched {
+            glove: devices.glove_topics.is_some(),
+            arm: devices.arm_topics.is_some(),
         };
-        let gate = Gate::new(&config.staleness_ms, handle.is_some());
+        let gate = Gate::new(&config.staleness_ms, watched);
         Ok(Bridge {
             parts: Some(Parts {
-                arm: SimArm::new(SimArmConfig::default()),
-                glove,
+                arm: devices.arm,
+                glove: devices.glove,
                 recorder,
             }),
             config,
             catalog,
             machine: Some(machine),
             session: None,
-            glove: handle,
+            glove: devices.glove_topics,
+            arm: devices.arm_topics,
             rig: None,
             camera_info: None,
             depth: None,
@@ -343,6 +302,17 @@ impl<R: Recorder> Bridge<R> {
         }
     }
 
+    /// An arm driver node's state (used when the arm is driven through topics).
+    pub fn on_arm_state(&mut self, state: &gg::ArmState, out: &mut Vec<Output>) {
+        let Some(handle) = &self.arm else {
+            return;
+        };
+        match handle.receive(state) {
+            Ok(time_s) => self.gate.arm(time_s),
+            Err(e) => self.notice("InputRefused", e.to_string(), out),
+        }
+    }
+
     /// A gaze sample: its 3D gaze point, then (gate open) its observation and the engine's
     /// events, then a control tick.
     pub fn on_gaze(&mut self, message: &gg::GazeSample, out: &mut Vec<Output>) {
@@ -406,7 +376,7 @@ impl<R: Recorder> Bridge<R> {
         self.notice("InputRefused", format!("engine: {e}"), out);
     }
 
-    /// Events, state, glove commands, markers and tf after the engine ran at `time_s`.
+    /// Events, state, arm and glove commands, markers and tf after the engine ran at `time_s`.
     fn after(
         &mut self,
         time_s: f64,
@@ -426,11 +396,15 @@ impl<R: Recorder> Bridge<R> {
             };
             out.push(Output::Event(engine_event(event, machine, state)));
         }
+        let frame = &self.config.frames.base;
+        if let Some(handle) = &self.arm {
+            for command in handle.take_commands() {
+                out.push(Output::ArmCommand(command.message(frame)));
+            }
+        }
         if let Some(handle) = &self.glove {
             for command in handle.take_commands() {
-                out.push(Output::GloveCommand(
-                    command.message(&self.config.frames.base),
-                ));
+                out.push(Output::GloveCommand(command.message(frame)));
             }
         }
         let arm = engine.arm();

@@ -1,6 +1,6 @@
 //! The node's configuration file (`config/ros2.yaml`): DDS domain and networks, topic names
 //! and QoS, the grammar and catalogue, the fixed transforms of the set-up, the safety limits,
-//! staleness limits and how the arm and glove are driven. Errors name file, line and column.
+//! staleness limits, how the arm and glove are driven and the UR controller. Errors name file, line and column.
 
 use std::collections::BTreeMap;
 use std::net::IpAddr;
@@ -10,6 +10,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::Deserialize;
 use thiserror::Error;
 
+use crate::drivers::ur::arm::UrArmConfig;
 use crate::engine::{Aabb, EngineConfig, KeepOut, SafetyLimits};
 use crate::perception::depth::{DepthError, DepthWindow};
 use crate::perception::frames::{Base, Camera, Frame, Head, Isometry, Point3, World};
@@ -54,6 +55,9 @@ pub struct NodeConfig {
     /// How the arm and the glove are driven.
     #[serde(default)]
     pub devices: Devices,
+    /// The UR controller (`devices.arm: ur`).
+    #[serde(default)]
+    pub ur: Option<UrSection>,
     /// Refuse a grammar (at start and on reload) that has warnings, not only errors.
     #[serde(default)]
     pub deny_warnings: bool,
@@ -229,6 +233,12 @@ pub struct Topics {
     pub tf: TopicConfig,
     /// Out: glove commands when the glove is driven through topics.
     pub glove_command: TopicConfig,
+    /// In: the arm driver node's state (`gazegrammar_msgs/ArmState`), when the arm is driven
+    /// through topics.
+    pub arm_state: TopicConfig,
+    /// Out: arm commands (`gazegrammar_msgs/ActionCommand`) when the arm is driven through
+    /// topics.
+    pub arm_command: TopicConfig,
 }
 
 impl Default for Topics {
@@ -252,6 +262,8 @@ impl Default for Topics {
             markers: TopicConfig::reliable("~/markers"),
             tf: TopicConfig::reliable("/tf"),
             glove_command: TopicConfig::reliable("/glove/command"),
+            arm_state: TopicConfig::reliable("/arm/state"),
+            arm_command: TopicConfig::reliable("/arm/command"),
         }
     }
 }
@@ -372,6 +384,9 @@ pub struct StalenessConfig {
     pub detections: f64,
     /// The newest glove state.
     pub glove: f64,
+    /// The newest arm state (arm driven through topics); during a motion an older one is
+    /// a lost arm and stops the plan.
+    pub arm: f64,
 }
 
 impl Default for StalenessConfig {
@@ -380,6 +395,7 @@ impl Default for StalenessConfig {
             head_pose: 100.0,
             detections: 500.0,
             glove: 250.0,
+            arm: 100.0,
         }
     }
 }
@@ -479,6 +495,92 @@ impl EngineSection {
 pub enum ArmDriver {
     /// The in-process UR10 twin (`drivers::sim`).
     Sim,
+    /// The built-in UR10 driver (`drivers::ur`: RTDE, URScript, dashboard) on the controller
+    /// of the `ur` section.
+    Ur,
+    /// Commands out on `topics.arm_command`, the driver node's state in on
+    /// `topics.arm_state`.
+    Topics,
+}
+
+/// The UR controller the built-in driver connects to.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UrSection {
+    /// The controller's address.
+    pub host: IpAddr,
+    /// RTDE port.
+    #[serde(default = "rtde_port")]
+    pub rtde_port: u16,
+    /// Secondary (URScript) port.
+    #[serde(default = "secondary_port")]
+    pub secondary_port: u16,
+    /// Dashboard port.
+    #[serde(default = "dashboard_port")]
+    pub dashboard_port: u16,
+    /// RTDE output rate: 125 (CB3) or 500 (e-Series) Hz.
+    #[serde(default = "rtde_hz")]
+    pub frequency_hz: f64,
+    /// Timeout of every connect and blocking read, milliseconds.
+    #[serde(default = "io_timeout_ms")]
+    pub io_timeout_ms: u64,
+    /// The TCP offset from the flange `[x, y, z, rx, ry, rz]` (m, rad).
+    #[serde(default)]
+    pub tcp_offset: [f64; 6],
+    /// Power the arm on and release the brakes through the dashboard at start.
+    #[serde(default)]
+    pub power_up: bool,
+}
+
+fn rtde_port() -> u16 {
+    30004
+}
+fn secondary_port() -> u16 {
+    30002
+}
+fn dashboard_port() -> u16 {
+    29999
+}
+fn rtde_hz() -> f64 {
+    125.0
+}
+fn io_timeout_ms() -> u64 {
+    500
+}
+
+impl UrSection {
+    /// The driver's configuration.
+    pub fn driver_config(&self) -> UrArmConfig {
+        let at = |port| std::net::SocketAddr::new(self.host, port);
+        UrArmConfig {
+            rtde: at(self.rtde_port),
+            secondary: at(self.secondary_port),
+            dashboard: at(self.dashboard_port),
+            frequency_hz: self.frequency_hz,
+            tcp_offset: self.tcp_offset,
+            io_timeout: std::time::Duration::from_millis(self.io_timeout_ms),
+            ..UrArmConfig::standard(self.host)
+        }
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        let invalid = |field, reason: &str| {
+            Err(ConfigError::Invalid {
+                field,
+                reason: reason.to_string(),
+            })
+        };
+        if ![125.0, 500.0].contains(&self.frequency_hz) {
+            return invalid("ur.frequency_hz", "must be 125 (CB3) or 500 (e-Series)");
+        }
+        if self.io_timeout_ms == 0 {
+            return invalid("ur.io_timeout_ms", "must be at least 1 ms");
+        }
+        if !self.tcp_offset.iter().all(|v| v.is_finite()) {
+            return invalid("ur.tcp_offset", "needs finite numbers");
+        }
+        Ok(())
+    }
 }
 
 /// How the glove is driven.
@@ -574,12 +676,24 @@ impl NodeConfig {
             ("staleness_ms.head_pose", self.staleness_ms.head_pose),
             ("staleness_ms.detections", self.staleness_ms.detections),
             ("staleness_ms.glove", self.staleness_ms.glove),
+            ("staleness_ms.arm", self.staleness_ms.arm),
         ];
         if let Some((field, _)) = limits.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
             return Err(ConfigError::Invalid {
                 field,
                 reason: "must be a positive number of milliseconds".to_string(),
             });
+        }
+        match (self.devices.arm, &self.ur) {
+            (ArmDriver::Ur, None) => {
+                return Err(ConfigError::Invalid {
+                    field: "ur",
+                    reason: "`devices.arm: ur` needs a `ur` section with the controller's host"
+                        .to_string(),
+                });
+            }
+            (_, Some(ur)) => ur.validate()?,
+            (_, None) => {}
         }
         if self.dds.networks.is_empty() {
             return Err(ConfigError::Invalid {
@@ -614,7 +728,7 @@ impl NodeConfig {
 
 impl Topics {
     /// Every topic with its field name, to change.
-    pub fn all_mut(&mut self) -> [(&'static str, &mut TopicConfig); 18] {
+    pub fn all_mut(&mut self) -> [(&'static str, &mut TopicConfig); 20] {
         [
             ("topics.gaze", &mut self.gaze),
             ("topics.depth", &mut self.depth),
@@ -634,11 +748,13 @@ impl Topics {
             ("topics.markers", &mut self.markers),
             ("topics.tf", &mut self.tf),
             ("topics.glove_command", &mut self.glove_command),
+            ("topics.arm_state", &mut self.arm_state),
+            ("topics.arm_command", &mut self.arm_command),
         ]
     }
 
     /// Every topic with its field name.
-    pub fn all(&self) -> [(&'static str, &TopicConfig); 18] {
+    pub fn all(&self) -> [(&'static str, &TopicConfig); 20] {
         [
             ("topics.gaze", &self.gaze),
             ("topics.depth", &self.depth),
@@ -658,6 +774,8 @@ impl Topics {
             ("topics.markers", &self.markers),
             ("topics.tf", &self.tf),
             ("topics.glove_command", &self.glove_command),
+            ("topics.arm_state", &self.arm_state),
+            ("topics.arm_command", &self.arm_command),
         ]
     }
 }

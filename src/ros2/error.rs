@@ -16,6 +16,9 @@ pub enum NodeError {
     /// The engine refused its configuration or machine.
     #[error("engine: {0}")]
     Engine(String),
+    /// The arm driver could not start (the UR controller cannot be reached).
+    #[error("arm: {0}")]
+    Arm(String),
     /// DDS could not create the participant, a topic, a reader or a writer.
     #[error("dds: {0}")]
     Dds(String),

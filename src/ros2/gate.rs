@@ -1,5 +1,5 @@
 //! Whether new plans may start: every input the engine relies on is fresh (head pose,
-//! detections and, when it comes over ROS, the glove state, each judged by its newest stamp
+//! detections and, when they come over ROS, the glove's and the arm's state, each judged by its newest stamp
 //! against the gaze sample's stamp) and the operator has not paused. While the gate is shut
 //! the node keeps publishing gaze points but hands the engine no observations, so no new
 //! plan starts; running plans go on. Each change of the reasons is said once.
@@ -15,6 +15,8 @@ pub enum Stale {
     Detections(Option<f64>),
     /// No glove state within the limit.
     Glove(Option<f64>),
+    /// No arm state within the limit.
+    Arm(Option<f64>),
 }
 
 impl Stale {
@@ -24,12 +26,14 @@ impl Stale {
             Stale::HeadPose(_) => "head pose",
             Stale::Detections(_) => "detections",
             Stale::Glove(_) => "glove state",
+            Stale::Arm(_) => "arm state",
         }
     }
 
     /// A sentence for the event topic.
     pub fn describe(&self) -> String {
-        let (Stale::HeadPose(age) | Stale::Detections(age) | Stale::Glove(age)) = *self;
+        let (Stale::HeadPose(age) | Stale::Detections(age) | Stale::Glove(age) | Stale::Arm(age)) =
+            *self;
         match age {
             Some(age_s) => format!("no {} for {:.0} ms", self.input(), age_s * 1e3),
             None => format!("no {} yet", self.input()),
@@ -72,12 +76,21 @@ impl Shut {
     }
 }
 
+/// Which device states come over ROS (and are watched).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Watched {
+    /// The glove's state.
+    pub glove: bool,
+    /// The arm's state.
+    pub arm: bool,
+}
+
 /// The newest stamps of the inputs and the pause switch.
 #[derive(Clone, Debug)]
 pub struct Gate {
-    limits_s: [f64; 3],
-    watch_glove: bool,
-    newest_s: [Option<f64>; 3],
+    limits_s: [f64; 4],
+    watched: Watched,
+    newest_s: [Option<f64>; 4],
     paused: bool,
     last: Option<Shut>,
 }
@@ -85,15 +98,22 @@ pub struct Gate {
 const POSE: usize = 0;
 const DETECTIONS: usize = 1;
 const GLOVE: usize = 2;
+const ARM: usize = 3;
 
 impl Gate {
-    /// A gate with the limits in milliseconds; the glove is watched only when its state
-    /// comes over ROS.
-    pub fn new(limits: &StalenessConfig, watch_glove: bool) -> Self {
+    /// A gate with the limits in milliseconds; the glove and the arm are watched only when
+    /// their states come over ROS.
+    pub fn new(limits: &StalenessConfig, watched: Watched) -> Self {
         Gate {
-            limits_s: [limits.head_pose, limits.detections, limits.glove].map(|ms| ms * 1e-3),
-            watch_glove,
-            newest_s: [None; 3],
+            limits_s: [
+                limits.head_pose,
+                limits.detections,
+                limits.glove,
+                limits.arm,
+            ]
+            .map(|ms| ms * 1e-3),
+            watched,
+            newest_s: [None; 4],
             paused: false,
             last: None,
         }
@@ -112,6 +132,11 @@ impl Gate {
     /// A glove state stamped `time_s` arrived.
     pub fn glove(&mut self, time_s: f64) {
         self.seen(GLOVE, time_s);
+    }
+
+    /// An arm state stamped `time_s` arrived.
+    pub fn arm(&mut self, time_s: f64) {
+        self.seen(ARM, time_s);
     }
 
     /// Pauses or resumes new plans.
@@ -139,8 +164,11 @@ impl Gate {
         if stale(DETECTIONS) {
             shut.stale.push(Stale::Detections(age(DETECTIONS)));
         }
-        if self.watch_glove && stale(GLOVE) {
+        if self.watched.glove && stale(GLOVE) {
             shut.stale.push(Stale::Glove(age(GLOVE)));
+        }
+        if self.watched.arm && stale(ARM) {
+            shut.stale.push(Stale::Arm(age(ARM)));
         }
         shut
     }
@@ -167,12 +195,18 @@ mod tests {
             head_pose: 100.0,
             detections: 500.0,
             glove: 250.0,
+            arm: 100.0,
         }
     }
 
+    const GLOVE_ONLY: Watched = Watched {
+        glove: true,
+        arm: false,
+    };
+
     #[test]
     fn missing_inputs_shut_the_gate_until_each_is_fresh() {
-        let mut gate = Gate::new(&limits(), true);
+        let mut gate = Gate::new(&limits(), GLOVE_ONLY);
         let (shut, news) = gate.update(0.0);
         assert_eq!(shut.stale.len(), 3);
         assert!(news.is_some());
@@ -191,7 +225,7 @@ mod tests {
 
     #[test]
     fn an_old_head_pose_shuts_the_gate_at_its_limit() {
-        let mut gate = Gate::new(&limits(), false);
+        let mut gate = Gate::new(&limits(), Watched::default());
         gate.head_pose(1.0);
         gate.detections(1.0);
         assert!(gate.at(1.09).is_open());
@@ -207,8 +241,24 @@ mod tests {
     }
 
     #[test]
+    fn a_watched_arm_state_goes_stale_at_its_limit() {
+        let watched = Watched {
+            glove: false,
+            arm: true,
+        };
+        let mut gate = Gate::new(&limits(), watched);
+        gate.head_pose(1.0);
+        gate.detections(1.0);
+        assert_eq!(gate.at(1.0).describe(), "no arm state yet");
+        gate.arm(1.0);
+        assert!(gate.at(1.09).is_open());
+        gate.head_pose(1.12);
+        assert_eq!(gate.at(1.12).describe(), "no arm state for 120 ms");
+    }
+
+    #[test]
     fn pause_shuts_and_resume_opens() {
-        let mut gate = Gate::new(&limits(), false);
+        let mut gate = Gate::new(&limits(), Watched::default());
         gate.head_pose(0.0);
         gate.detections(0.0);
         gate.set_paused(true);
@@ -219,7 +269,7 @@ mod tests {
 
     #[test]
     fn non_finite_stamps_are_ignored() {
-        let mut gate = Gate::new(&limits(), false);
+        let mut gate = Gate::new(&limits(), Watched::default());
         gate.head_pose(f64::NAN);
         gate.detections(f64::INFINITY);
         assert_eq!(gate.at(0.0).stale.len(), 2);

@@ -1,7 +1,7 @@
 //! The node on DDS: one subscription or publisher per configured topic, a poll loop that
 //! hands every message to the [`Bridge`] and publishes what it returns. Messages taken in one
-//! wake-up are handed over in stamp order (camera info, depth, head pose, detections and
-//! glove state before the gaze sample of the same stamp), so a gaze sample meets the inputs
+//! wake-up are handed over in stamp order (camera info, depth, head pose, detections, glove
+//! and arm state before the gaze sample of the same stamp), so a gaze sample meets the inputs
 //! that were sent before it.
 
 use std::time::Duration;
@@ -92,6 +92,7 @@ struct Inputs {
     head_pose: Subscription<PoseStamped>,
     detections: Subscription<Detection2DArray>,
     glove_state: Subscription<gg::GloveState>,
+    arm_state: Subscription<gg::ArmState>,
     reset: Subscription<Empty>,
     pause: Subscription<Bool>,
     reload: Subscription<StringMsg>,
@@ -107,6 +108,7 @@ struct Outputs {
     markers: Publisher<MarkerArray>,
     tf: Publisher<TFMessage>,
     glove_command: Publisher<gg::ActionCommand>,
+    arm_command: Publisher<gg::ActionCommand>,
 }
 
 /// A message taken from DDS, with its place in the hand-over order.
@@ -116,6 +118,7 @@ enum Incoming {
     HeadPose(PoseStamped),
     Detections(Detection2DArray),
     GloveState(gg::GloveState),
+    ArmState(gg::ArmState),
     Gaze(gg::GazeSample),
 }
 
@@ -127,7 +130,8 @@ impl Incoming {
             Incoming::HeadPose(m) => (m.header.stamp.seconds(), 2),
             Incoming::Detections(m) => (m.header.stamp.seconds(), 3),
             Incoming::GloveState(m) => (m.header.stamp.seconds(), 4),
-            Incoming::Gaze(m) => (m.header.stamp.seconds(), 5),
+            Incoming::ArmState(m) => (m.header.stamp.seconds(), 5),
+            Incoming::Gaze(m) => (m.header.stamp.seconds(), 6),
         }
     }
 }
@@ -170,6 +174,7 @@ impl<R: Recorder> RosNode<R> {
             head_pose: subscribe(&mut node, &t.head_pose)?,
             detections: subscribe(&mut node, &t.detections)?,
             glove_state: subscribe(&mut node, &t.glove_state)?,
+            arm_state: subscribe(&mut node, &t.arm_state)?,
             reset: subscribe(&mut node, &t.reset)?,
             pause: subscribe(&mut node, &t.pause)?,
             reload: subscribe(&mut node, &t.reload)?,
@@ -184,6 +189,7 @@ impl<R: Recorder> RosNode<R> {
             markers: advertise(&mut node, &t.markers)?,
             tf: advertise(&mut node, &t.tf)?,
             glove_command: advertise(&mut node, &t.glove_command)?,
+            arm_command: advertise(&mut node, &t.arm_command)?,
         };
         let poll = Poll::new().map_err(|e| NodeError::Dds(format!("poll: {e}")))?;
         let registry = poll.registry();
@@ -198,6 +204,7 @@ impl<R: Recorder> RosNode<R> {
         register(&mut inputs.head_pose)?;
         register(&mut inputs.detections)?;
         register(&mut inputs.glove_state)?;
+        register(&mut inputs.arm_state)?;
         register(&mut inputs.reset)?;
         register(&mut inputs.pause)?;
         register(&mut inputs.reload)?;
@@ -275,6 +282,12 @@ impl<R: Recorder> RosNode<R> {
             &mut batch,
             Incoming::GloveState,
         );
+        take_all(
+            &self.inputs.arm_state,
+            &mut self.counts,
+            &mut batch,
+            Incoming::ArmState,
+        );
         batch.sort_by(|a, b| {
             let (ta, pa) = a.key();
             let (tb, pb) = b.key();
@@ -287,6 +300,7 @@ impl<R: Recorder> RosNode<R> {
                 Incoming::HeadPose(m) => self.bridge.on_head_pose(&m, &mut out),
                 Incoming::Detections(m) => self.bridge.on_detections(&m, &mut out),
                 Incoming::GloveState(m) => self.bridge.on_glove_state(&m, &mut out),
+                Incoming::ArmState(m) => self.bridge.on_arm_state(&m, &mut out),
                 Incoming::Gaze(m) => self.bridge.on_gaze(&m, &mut out),
             }
             self.publish(&mut out);
@@ -331,6 +345,7 @@ impl<R: Recorder> RosNode<R> {
                 Output::Markers(m) => o.markers.publish(m).is_ok(),
                 Output::Tf(m) => o.tf.publish(m).is_ok(),
                 Output::GloveCommand(m) => o.glove_command.publish(m).is_ok(),
+                Output::ArmCommand(m) => o.arm_command.publish(m).is_ok(),
             };
             if sent {
                 self.counts.published += 1;

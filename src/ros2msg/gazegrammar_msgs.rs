@@ -195,6 +195,41 @@ impl ActionCommand {
     pub const PRIMITIVE_GLOVE_OPEN: u8 = 3;
     /// Wait.
     pub const PRIMITIVE_WAIT: u8 = 4;
+    /// Stop the arm (decelerating).
+    pub const PRIMITIVE_ARM_STOP: u8 = 5;
+}
+
+/// An arm driver node's state (the arm driven through ROS topics).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ArmState {
+    /// When, on the gaze samples' clock; frame `base`.
+    pub header: Header,
+    /// The TCP pose, base frame.
+    pub tool: Pose,
+    /// [`ArmState::STEADY`], ...
+    pub status: u8,
+    /// The fault's name when faulted.
+    pub fault: String,
+    /// The sequence number of the newest command taken (0 = none).
+    pub step_index: u32,
+}
+message!(
+    ArmState,
+    "gazegrammar_msgs" / "ArmState",
+    "std_msgs" / "Header",
+    "builtin_interfaces" / "Time",
+    "geometry_msgs" / "Pose",
+    "geometry_msgs" / "Point",
+    "geometry_msgs" / "Quaternion"
+);
+
+impl ArmState {
+    /// At rest.
+    pub const STEADY: u8 = 0;
+    /// Executing a command.
+    pub const MOVING: u8 = 1;
+    /// Stopped by a fault.
+    pub const FAULT: u8 = 2;
 }
 
 /// How a plan step ended.
