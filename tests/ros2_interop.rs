@@ -12,6 +12,7 @@
 #![cfg(feature = "ros2")]
 
 mod common;
+mod ros2_support;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -20,12 +21,9 @@ use std::time::{Duration, Instant};
 
 use serde_json::{Value, json};
 
-use gazegrammar::engine::{Event, EventKind, Glove, GloveStatus};
-use gazegrammar::perception::frames::{Base, Point3};
-use gazegrammar::sim::scene::{self, box_centre};
-use gazegrammar::sim::setup::load_assist;
-use gazegrammar::sim::task::{Part, part_point};
-use gazegrammar::sim::{Noise, SimConfig, World, detector, rig};
+use gazegrammar::engine::EventKind;
+
+use ros2_support::{Recorded, record_pick_and_place};
 
 /// A network namespace with `lo` up and a veth pair (both ends inside it) carrying an
 /// address and the default route; deleted on drop, also when the test fails.
@@ -171,138 +169,6 @@ fn the_counter_moves_for_an_unpinned_participant() {
         after > before,
         "an unpinned participant announces itself on the veth ({before} -> {after})"
     );
-}
-
-/// One step of the recorded session, and what the in-process session made of it.
-struct Recorded {
-    stream: Value,
-    gaze_points: Vec<(f64, [f64; 3])>,
-    events: Vec<Event>,
-    world: World,
-}
-
-/// A noise-free pick and place in the simulated world, each step's inputs recorded.
-fn record_pick_and_place() -> Recorded {
-    let (machine, catalog) = load_assist(root()).unwrap();
-    let config = SimConfig {
-        seed: 3,
-        subject: 0,
-        noise: Noise::off(),
-    };
-    let mut world = World::new(machine, catalog, &["cup", "bowl"], &config).unwrap();
-    let camera = rig::camera();
-    let mut detector = detector::SimDetector::new(
-        Noise::off(),
-        camera,
-        <rand_pcg::Pcg64 as rand::SeedableRng>::seed_from_u64(7),
-    );
-    let mut steps = Vec::new();
-    let mut gaze_points = Vec::new();
-    let mut step_index = 0u64;
-    let ppx = camera.intrinsics().ppx;
-    let mut run = |world: &mut World,
-                   max_s: f64,
-                   aim: &dyn Fn(&World) -> Point3<Base>,
-                   until: &dyn Fn(&World, &[Event]) -> bool| {
-        let end = world.now_s() + max_s;
-        let first = world.events.len();
-        while world.now_s() < end {
-            let g = aim(world);
-            world.step(&g, &mut |_| {}).unwrap();
-            step_index += 1;
-            let t = world.now_s();
-            let (sample, roi) = world.last_input.clone().unwrap();
-            let camera_pose = world.camera_pose();
-            let head = rig::base_to_world() * camera_pose * rig::camera_to_head().inverse();
-            let q = head.rotation();
-            let mut step = json!({
-                "t": t,
-                "gaze": [sample.pixel.x_px, sample.pixel.y_px, sample.confidence],
-                "roi": {"left": roi.left, "top": roi.top, "width": roi.width,
-                        "height": roi.height, "data": roi.data},
-                "pose": {"position": head.translation().as_slice(),
-                         "xyzw": [q.i, q.j, q.k, q.w]},
-            });
-            if step_index.is_multiple_of((60.0 / detector::RATE_HZ) as u64) {
-                let frame = detector.frame(t, &world.scene, &camera_pose);
-                step["detections"] = frame
-                    .detections
-                    .iter()
-                    .map(|d| {
-                        json!({"label": d.label, "score": d.confidence,
-                               "x_min": d.bbox.x_min(), "y_min": d.bbox.y_min(),
-                               "x_max": d.bbox.x_max(), "y_max": d.bbox.y_max()})
-                    })
-                    .collect();
-            }
-            let glove = world.engine().glove();
-            let r = glove.reading();
-            step["glove"] = json!({
-                "status": match glove.status() {
-                    GloveStatus::Still => 0,
-                    GloveStatus::Moving => 1,
-                    GloveStatus::Fault(_) => 2,
-                },
-                "tension": r.tendon_tension, "voltage": r.motor_voltage,
-                "forces": r.fingertip_force,
-            });
-            if let Ok(p) = world.session.gaze_point(&sample, &roi) {
-                gaze_points.push((t, [p.x(), p.y(), p.z()]));
-            }
-            steps.push(step);
-            if until(world, &world.events[first..]) {
-                return true;
-            }
-        }
-        false
-    };
-    let chosen = |_: &World, e: &[Event]| World::chosen(e);
-    let done = |w: &World, _: &[Event]| !w.engine().is_busy();
-    let cup = |w: &World| part_point(&w.scene.things[0].solid, Part::Right(0.6));
-    let cup_middle = |w: &World| part_point(&w.scene.things[0].solid, Part::Middle);
-    let rest = Point3::new(scene::GRID_CENTRE[0], scene::GRID_CENTRE[1] + 0.3, 0.0);
-    let never = |_: &World, _: &[Event]| false;
-    world.aim_head(&rest, ppx);
-    run(&mut world, 0.5, &|_| rest, &never);
-    world.aim_head(&cup(&world), ppx);
-    assert!(run(&mut world, 5.0, &cup, &chosen), "no grasp chosen");
-    assert!(
-        run(&mut world, 15.0, &cup_middle, &done),
-        "the grasp did not end"
-    );
-    // A free box of the grid, the farthest from the held cup (which must not hide it).
-    let held = world.scene.things[0].solid.centre();
-    let away = |b: &Point3<Base>| (b.x() - held.x).hypot(b.y() - held.y);
-    let place = (0..9)
-        .map(box_centre)
-        .filter(|b| {
-            world.scene.things.iter().all(|t| {
-                let c = t.solid.centre();
-                (c.x - b.x()).hypot(c.y - b.y()) > 0.15
-            })
-        })
-        .max_by(|a, b| away(a).total_cmp(&away(b)))
-        .unwrap();
-    world.aim_head(&place, 1030.0);
-    assert!(run(&mut world, 5.0, &|_| place, &chosen), "no drop chosen");
-    assert!(
-        run(&mut world, 15.0, &|_| place, &done),
-        "the drop did not end"
-    );
-    run(&mut world, 0.5, &|_| rest, &never);
-    let events = world.events.clone();
-    let i = camera.intrinsics();
-    Recorded {
-        stream: json!({
-            "camera": {"width": i.width, "height": i.height, "fx": i.fx, "fy": i.fy,
-                       "ppx": i.ppx, "ppy": i.ppy},
-            "topics": {},
-            "steps": steps,
-        }),
-        gaze_points,
-        events,
-        world,
-    }
 }
 
 fn node_config(dir: &Path) -> (PathBuf, Value) {

@@ -22,7 +22,7 @@ pub enum NodeArm {
     /// The built-in UR10 driver.
     Ur(Box<UrArm>),
     /// Over ROS topics.
-    Topic(TopicArm),
+    Topic(Box<TopicArm>),
 }
 
 impl NodeArm {
@@ -30,14 +30,14 @@ impl NodeArm {
         match self {
             NodeArm::Sim(a) => a.as_ref(),
             NodeArm::Ur(a) => a.as_ref(),
-            NodeArm::Topic(a) => a,
+            NodeArm::Topic(a) => a.as_ref(),
         }
     }
     fn inner_mut(&mut self) -> &mut dyn Arm {
         match self {
             NodeArm::Sim(a) => a.as_mut(),
             NodeArm::Ur(a) => a.as_mut(),
-            NodeArm::Topic(a) => a,
+            NodeArm::Topic(a) => a.as_mut(),
         }
     }
 }
@@ -162,7 +162,7 @@ impl NodeDevices {
             ArmDriver::Topics => {
                 let stale_s = config.staleness_ms.arm * 1e-3;
                 let (arm, handle) = TopicArm::new(SimArmConfig::default(), stale_s);
-                (NodeArm::Topic(arm), Some(handle))
+                (NodeArm::Topic(Box::new(arm)), Some(handle))
             }
         };
         let (glove, glove_topics) = match config.devices.glove {
