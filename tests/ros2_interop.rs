@@ -21,7 +21,10 @@ use std::time::{Duration, Instant};
 
 use serde_json::{Value, json};
 
-use gazegrammar::engine::EventKind;
+use gazegrammar::drivers::sim::{SimArm, SimArmConfig};
+use gazegrammar::engine::{Arm, EventKind};
+use gazegrammar::perception::frames::{Base, Point3};
+use gazegrammar::ros2::NodeConfig;
 
 use ros2_support::{Recorded, record_pick_and_place};
 
@@ -171,7 +174,7 @@ fn the_counter_moves_for_an_unpinned_participant() {
     );
 }
 
-fn node_config(dir: &Path) -> (PathBuf, Value) {
+fn node_config(dir: &Path, arm: &str) -> (PathBuf, Value) {
     let topics = json!({
         "gaze": "/gaze", "depth": "/camera/depth/image_rect_raw",
         "camera_info": "/camera/depth/camera_info", "head_pose": "/head/pose",
@@ -181,7 +184,8 @@ fn node_config(dir: &Path) -> (PathBuf, Value) {
         "gaze_point": "/gazegrammar/gaze_point", "observation": "/gazegrammar/observation",
         "intent": "/gazegrammar/intent", "state": "/gazegrammar/state",
         "events": "/gazegrammar/events", "markers": "/gazegrammar/markers", "tf": "/tf",
-        "glove_command": "/glove/command",
+        "glove_command": "/glove/command", "arm_state": "/arm/state",
+        "arm_command": "/arm/command",
     });
     let base = std::fs::read_to_string(root().join("config/ros2.yaml")).unwrap();
     let mut config: serde_yaml::Value = serde_yaml::from_str(&base).unwrap();
@@ -195,6 +199,7 @@ fn node_config(dir: &Path) -> (PathBuf, Value) {
         yaml_topics.insert(field.as_str().into(), topic);
     }
     config["topics"] = serde_yaml::Value::Mapping(yaml_topics);
+    config["devices"]["arm"] = arm.into();
     for (key, file) in [
         ("grammar", "grammars/assist.grammar"),
         ("objects", "objects.yaml"),
@@ -207,35 +212,21 @@ fn node_config(dir: &Path) -> (PathBuf, Value) {
     (path, topics)
 }
 
-#[test]
-fn pick_and_place_over_dds_with_cyclone_on_loopback_only() {
+/// Runs the node (with `config`) and the Cyclone peer (on `stream`, with `peer_args`) in a
+/// network namespace; checks that both stopped cleanly and that no packet left loopback;
+/// returns what the peer received.
+fn run_in_netns(tag: &str, dir: &Path, config: &Path, stream: &Value, peer_args: &[&str]) -> Value {
     let python = common::peers::python(&["cyclonedds", "mcap_ros2"]);
-    let dir = scratch("pp");
-    let mut recorded = record_pick_and_place();
-    let (config, topics) = node_config(&dir);
-    recorded.stream["topics"] = topics;
-    // Operator controls during the first second: pause and resume, and a reload of a grammar
-    // that fails the check (refused; the running grammar goes on to do the task).
-    let bad = dir.join("broken.grammar");
-    std::fs::write(
-        &bad,
-        "grammar broken\nstate idle = grip open, holds nothing\ninitial nowhere\n",
-    )
-    .unwrap();
-    let steps = recorded.stream["steps"].as_array_mut().unwrap();
-    steps[10]["controls"] = json!([{"pause": true}]);
-    steps[14]["controls"] = json!([{"pause": false}, {"reload": bad.display().to_string()}]);
     let stream_path = dir.join("stream.json");
-    std::fs::write(&stream_path, recorded.stream.to_string()).unwrap();
+    std::fs::write(&stream_path, stream.to_string()).unwrap();
     let result_path = dir.join("result.json");
-
-    let ns = Netns::new("pp");
+    let ns = Netns::new(tag);
     let before = ns.veth_tx_packets();
     let mut node = Guard(Some(
         ns.command(env!("CARGO_BIN_EXE_gazegrammar"))
             .arg("ros2")
             .arg("--config")
-            .arg(&config)
+            .arg(config)
             .args(["--exit-after-idle", "3"])
             .arg("--record")
             .arg(dir.join("node.mcap"))
@@ -249,6 +240,7 @@ fn pick_and_place_over_dds_with_cyclone_on_loopback_only() {
             .arg(&stream_path)
             .arg(&result_path)
             .args(["--rate", "4"])
+            .args(peer_args)
             .env("CYCLONEDDS_URI", loopback_xml())
             .spawn()
             .unwrap(),
@@ -274,13 +266,131 @@ fn pick_and_place_over_dds_with_cyclone_on_loopback_only() {
         after, before,
         "packets left the namespace's loopback on the veth"
     );
+    serde_json::from_str(&std::fs::read_to_string(&result_path).unwrap()).unwrap()
+}
 
-    let result: Value =
-        serde_json::from_str(&std::fs::read_to_string(&result_path).unwrap()).unwrap();
+/// Operator controls during the first second: pause and resume, and a reload of a grammar
+/// that fails the check (refused; the running grammar goes on to do the task).
+fn add_controls(stream: &mut Value, dir: &Path) {
+    let bad = dir.join("broken.grammar");
+    std::fs::write(
+        &bad,
+        "grammar broken\nstate idle = grip open, holds nothing\ninitial nowhere\n",
+    )
+    .unwrap();
+    let steps = stream["steps"].as_array_mut().unwrap();
+    steps[10]["controls"] = json!([{"pause": true}]);
+    steps[14]["controls"] = json!([{"pause": false}, {"reload": bad.display().to_string()}]);
+}
+
+#[test]
+fn pick_and_place_over_dds_with_cyclone_on_loopback_only() {
+    let python = common::peers::python(&["cyclonedds", "mcap_ros2"]);
+    let dir = scratch("pp");
+    let mut recorded = record_pick_and_place();
+    let (config, topics) = node_config(&dir, "sim");
+    recorded.stream["topics"] = topics;
+    add_controls(&mut recorded.stream, &dir);
+    let result = run_in_netns("pp", &dir, &config, &recorded.stream, &[]);
     check_gaze_points(&recorded, &result);
-    check_events(&recorded, &result);
+    check_events(
+        &recorded,
+        &result,
+        Slack {
+            off: 8,
+            early: false,
+        },
+    );
     check_recording(&python, &dir.join("node.mcap"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn pick_and_place_with_the_arm_driver_node_over_topics() {
+    let dir = scratch("arm");
+    let mut recorded = record_pick_and_place();
+    let (config, topics) = node_config(&dir, "topics");
+    recorded.stream["topics"] = topics;
+    let home = SimArm::new(SimArmConfig::default()).pose();
+    let q = home.rotation;
+    recorded.stream["arm_home"] = json!({
+        "position": home.position.coords.as_slice(),
+        "xyzw": [q.i, q.j, q.k, q.w],
+    });
+    add_controls(&mut recorded.stream, &dir);
+    let result = run_in_netns("arm", &dir, &config, &recorded.stream, &["--arm"]);
+    check_gaze_points(&recorded, &result);
+    // The peer's arm moves on the twin's profiles from the command stamps, on nanosecond
+    // stamps: a move whose end falls right at a sample is seen a sample before or after.
+    check_events(
+        &recorded,
+        &result,
+        Slack {
+            off: 16,
+            early: true,
+        },
+    );
+    check_arm(&result);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every command the arm driver node received is inside the configured limits, and the arm
+/// moved and came to rest as the node's robot states say.
+fn check_arm(result: &Value) {
+    let config = NodeConfig::load(&root().join("config/ros2.yaml")).unwrap();
+    let safety = config.engine.engine_config().safety;
+    let commands = result["arm_command"].as_array().unwrap();
+    let moves: Vec<&Value> = commands.iter().filter(|c| c["primitive"] == 0).collect();
+    assert!(moves.len() >= 6, "the moves of both plans: {commands:?}");
+    for (i, c) in commands.iter().enumerate() {
+        assert_eq!(
+            c["step"].as_u64(),
+            Some(i as u64 + 1),
+            "sequence numbers: {c}"
+        );
+        assert!(
+            c["primitive"] == 0 || c["primitive"] == 5,
+            "only moves and stops: {c}"
+        );
+    }
+    for c in &moves {
+        let p = c["p"].as_array().unwrap();
+        let p = Point3::<Base>::new(
+            p[0].as_f64().unwrap(),
+            p[1].as_f64().unwrap(),
+            p[2].as_f64().unwrap(),
+        );
+        assert!(
+            safety.check_point(&p).is_ok(),
+            "target outside the limits: {c}"
+        );
+        let speed = c["speed"].as_f64().unwrap();
+        let acceleration = c["acceleration"].as_f64().unwrap();
+        assert!(speed > 0.0 && speed <= safety.max_speed_m_s, "{c}");
+        assert!(
+            acceleration > 0.0 && acceleration <= safety.max_acceleration_m_s2,
+            "{c}"
+        );
+    }
+    let arm: Vec<u64> = result["arm_state"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["status"].as_u64().unwrap())
+        .collect();
+    assert!(!arm.contains(&2), "the arm never faulted: {arm:?}");
+    assert!(arm.iter().filter(|s| **s == 1).count() >= 6, "{arm:?}");
+    let node_arm: Vec<u64> = result["state"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["arm"].as_u64().unwrap())
+        .collect();
+    assert!(
+        node_arm.contains(&1),
+        "the node saw the arm move: {node_arm:?}"
+    );
+    assert_eq!(node_arm.last(), Some(&0), "and come to rest: {node_arm:?}");
 }
 
 fn check_gaze_points(recorded: &Recorded, result: &Value) {
@@ -357,7 +467,14 @@ const NOTICES: [&str; 8] = [
     "InputRefused",
 ];
 
-fn check_events(recorded: &Recorded, result: &Value) {
+/// How far the node's engine events may be from the in-process ones: how many may be a
+/// sample off, and whether also a sample early.
+struct Slack {
+    off: usize,
+    early: bool,
+}
+
+fn check_events(recorded: &Recorded, result: &Value, slack: Slack) {
     let machine = recorded.world.machine();
     let name = |s: gazegrammar::machine::StateId| machine.states[s.0].name.clone();
     let expected: Vec<String> = recorded
@@ -411,12 +528,12 @@ fn check_events(recorded: &Recorded, result: &Value) {
         assert_eq!(a.0, b.0, "{a:?} vs {b:?}");
         let d = a.1 - b.1;
         assert!(
-            d.abs() < 1e-6 || (d > 0.0 && d < 1.0 / 60.0 + 1e-6),
+            d.abs() < 1e-6 || ((d > 0.0 || slack.early) && d.abs() < 1.0 / 60.0 + 1e-6),
             "{a:?} vs {b:?}"
         );
         late += usize::from(d.abs() >= 1e-6);
     }
-    assert!(late <= 8, "{late} events a sample late");
+    assert!(late <= slack.off, "{late} events a sample off");
     let mut notices: Vec<&str> = kinds
         .iter()
         .copied()

@@ -3,14 +3,19 @@ recorded session (gaze, depth image + camera info, head pose, detections, glove 
 the ROS 2 wire types, and records what gazegrammar's node publishes back (3D gaze points,
 observations, intents, engine events, robot states, glove commands) to a JSON file.
 
+With --arm it also plays the arm driver node (gazegrammar's `devices.arm: topics`): it takes
+the arm commands, moves its tool along them on its own clock (the stream's stamps, the clock
+of its gaze samples) and publishes gazegrammar_msgs/ArmState before each step's gaze sample.
+
 The ROS 2 types are written here from their .msg definitions, independently of the Rust
 side. Run with CYCLONEDDS_URI pointing at tests/peers/ros2_loopback.xml.
 
-    python ros2_peer.py STREAM.json RESULT.json [--rate 4] [--settle 1.0]
+    python ros2_peer.py STREAM.json RESULT.json [--rate 4] [--settle 1.0] [--arm]
 """
 
 import argparse
 import json
+import math
 import sys
 import time
 from dataclasses import dataclass, field
@@ -253,6 +258,110 @@ class ActionCommand(IdlStruct, typename=ros("gazegrammar_msgs", "ActionCommand")
     duration_s: t.float64
 
 
+@dataclass
+class ArmState(IdlStruct, typename=ros("gazegrammar_msgs", "ArmState")):
+    header: Header
+    tool: Pose
+    status: t.uint8
+    fault: str
+    step_index: t.uint32
+
+
+MOVE_LINEAR, ARM_STOP = 0, 5
+STEADY, MOVING, FAULT = 0, 1, 2
+# This arm's own limits on the orientation change of a straight move, rad/s and rad/s^2.
+TURN_SPEED, TURN_ACCEL = 1.0, 2.0
+
+
+def slerp(q0, q1, u):
+    dot = sum(a * b for a, b in zip(q0, q1))
+    if dot < 0.0:
+        q1, dot = [-c for c in q1], -dot
+    if dot > 0.9995:
+        q = [a + (b - a) * u for a, b in zip(q0, q1)]
+    else:
+        theta = math.acos(dot)
+        w0 = math.sin((1.0 - u) * theta) / math.sin(theta)
+        w1 = math.sin(u * theta) / math.sin(theta)
+        q = [w0 * a + w1 * b for a, b in zip(q0, q1)]
+    n = math.sqrt(sum(c * c for c in q))
+    return [c / n for c in q]
+
+
+class Arm:
+    """A tool that follows straight moves with trapezoidal speed profiles, on stamp time."""
+
+    def __init__(self, home):
+        self.position = list(home["position"])
+        self.xyzw = list(home["xyzw"])
+        self.motion = None
+        self.sequence = 0
+        self.fault = ""
+
+    def command(self, c, now):
+        self.sequence = c.step_index
+        self.settle(now)
+        if c.primitive == ARM_STOP:
+            self.motion = None  # stops where it is
+            return
+        if c.primitive != MOVE_LINEAR:
+            self.fault = f"primitive {c.primitive} is not supported by the test arm"
+            return
+        p, q = c.target.position, c.target.orientation
+        to_p, to_q = [p.x, p.y, p.z], [q.x, q.y, q.z, q.w]
+        length = math.dist(self.position, to_p)
+        dot = abs(sum(a * b for a, b in zip(self.xyzw, to_q)))
+        angle = 2.0 * math.acos(min(1.0, dot))
+        speed, accel = math.inf, math.inf
+        if length > 0.0:
+            speed, accel = min(speed, c.speed / length), min(accel, c.acceleration / length)
+        if angle > 1e-12:
+            speed, accel = min(speed, TURN_SPEED / angle), min(accel, TURN_ACCEL / angle)
+        if math.isinf(speed):
+            return
+        if speed * speed / accel >= 1.0:
+            ramp = math.sqrt(1.0 / accel)
+            duration, speed = 2.0 * ramp, accel * ramp
+        else:
+            ramp = speed / accel
+            duration = 2.0 * ramp + (1.0 - speed * ramp) / speed
+        start = seconds(c.header)
+        self.motion = (start, duration, ramp, speed, accel, self.position, self.xyzw, to_p, to_q)
+
+    def settle(self, now):
+        """Advances the tool to stamp `now`."""
+        if self.motion is None:
+            return
+        start, duration, ramp, speed, accel, p0, q0, p1, q1 = self.motion
+        t = min(max(now - start, 0.0), duration)
+        if t < ramp:
+            u = 0.5 * accel * t * t
+        elif t <= duration - ramp:
+            u = 0.5 * accel * ramp * ramp + speed * (t - ramp)
+        else:
+            left = duration - t
+            u = 1.0 - 0.5 * accel * left * left
+        if t >= duration:
+            u = 1.0
+        self.position = [a + (b - a) * u for a, b in zip(p0, p1)]
+        self.xyzw = slerp(q0, q1, u) if u < 1.0 else list(q1)
+        if t >= duration:
+            self.motion = None
+
+    def state(self, now):
+        self.settle(now)
+        x, y, z = self.position
+        qx, qy, qz, qw = self.xyzw
+        status = FAULT if self.fault else (MOVING if self.motion else STEADY)
+        return ArmState(
+            header=header(now, "base"),
+            tool=Pose(position=Point(x=x, y=y, z=z), orientation=Quaternion(x=qx, y=qy, z=qz, w=qw)),
+            status=status,
+            fault=self.fault,
+            step_index=self.sequence,
+        )
+
+
 def stamp(seconds):
     nanos = round(seconds * 1e9)
     return Time(sec=nanos // 1_000_000_000, nanosec=nanos % 1_000_000_000)
@@ -366,6 +475,7 @@ def main():
     parser.add_argument("--rate", type=float, default=4.0, help="times real time")
     parser.add_argument("--settle", type=float, default=1.5, help="seconds to wait at the end")
     parser.add_argument("--discovery", type=float, default=20.0, help="seconds to find the node")
+    parser.add_argument("--arm", action="store_true", help="also play the arm driver node")
     args = parser.parse_args()
     with open(args.stream) as f:
         stream = json.load(f)
@@ -401,7 +511,28 @@ def main():
         "intent": reader(topics["intent"], Observation),
         "glove_command": reader(topics["glove_command"], ActionCommand),
     }
+    arm = None
+    if args.arm:
+        arm = Arm(stream["arm_home"])
+        w["arm_state"] = writer(topics["arm_state"], ArmState)
+        arm_commands = reader(topics["arm_command"], ActionCommand)
     got = {k: [] for k in r}
+    got["arm_command"] = []
+    got["arm_state"] = []
+
+    def arm_step(now):
+        """Takes the arm commands that arrived and publishes the arm's state at `now`."""
+        for c in arm_commands.take(N=1000):
+            got["arm_command"].append(
+                {"t": seconds(c.header), "step": c.step_index, "primitive": c.primitive,
+                 "p": [c.target.position.x, c.target.position.y, c.target.position.z],
+                 "speed": c.speed, "acceleration": c.acceleration}
+            )
+            arm.command(c, now)
+        s = arm.state(now)
+        if not got["arm_state"] or got["arm_state"][-1]["status"] != s.status:
+            got["arm_state"].append({"t": now, "status": s.status, "step": s.step_index})
+        w["arm_state"].write(s)
 
     def drain():
         for name, rd in r.items():
@@ -413,6 +544,8 @@ def main():
     while time.time() < deadline:
         matched_w = all(len(x.get_matched_subscriptions()) > 0 for x in w.values())
         matched_r = all(len(x.get_matched_publications()) > 0 for x in r.values())
+        if arm:
+            matched_r = matched_r and len(arm_commands.get_matched_publications()) > 0
         if matched_w and matched_r:
             break
         time.sleep(0.05)
@@ -422,8 +555,12 @@ def main():
     time.sleep(0.3)
 
     camera = stream["camera"]
-    start = time.time()
     t0 = stream["steps"][0]["t"]
+    if arm:
+        # The arm's state is known before the first gaze sample.
+        arm_step(t0 - 0.05)
+        time.sleep(0.2)
+    start = time.time()
     for step in stream["steps"]:
         t_s = step["t"]
         due = start + (t_s - t0) / args.rate
@@ -441,6 +578,8 @@ def main():
             w["detections"].write(detections(step["detections"], t_s))
         if "glove" in step:
             w["glove_state"].write(glove_state(step["glove"], t_s))
+        if arm:
+            arm_step(t_s)
         w["camera_info"].write(camera_info(camera, step["roi"], t_s))
         w["depth"].write(depth_image(step["roi"], t_s))
         g = step["gaze"]
