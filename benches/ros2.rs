@@ -125,7 +125,7 @@ fn in_process(samples: u64) -> (Duration, Duration) {
     for i in 1..=samples {
         let (pose, info, depth, gaze) = inputs(i);
         bridge.on_camera_info(info, &mut out);
-        bridge.on_depth(&depth, &mut out);
+        bridge.on_depth(depth, &mut out);
         bridge.on_head_pose(&pose, &mut out);
         bridge.on_detections(&detections(i), &mut out);
         out.clear();

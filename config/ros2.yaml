@@ -47,7 +47,11 @@ rig:
     translation_m: [-0.4, 1.2, -0.75]
     rotation_xyzw: [0, 0, -0.7071067811865476, 0.7071067811865476]
 
-depth: {window_px: 5, min_m: 0.1, max_m: 5.0}
+# The k×k depth window and valid range. Each gaze sample takes the depth image stamped
+# nearest at or before it, at most tolerance_ms earlier; one whose depth may still come (DDS
+# can deliver a depth image after the gaze sample) waits up to wait_ms of stamp time, then
+# goes with the best that arrived or is refused (no gaze point) with a notice.
+depth: {window_px: 5, min_m: 0.1, max_m: 5.0, tolerance_ms: 50, wait_ms: 100}
 
 # No new plans while the newest input is older than this at a gaze sample, milliseconds
 # (glove and arm: only when driven through topics). An arm state older than `arm` during a

@@ -1,6 +1,7 @@
 //! The node's logic without DDS: its configuration file, reload (checked first; a failing
 //! grammar is refused and the running one stays), pause and staleness on the event topic,
-//! and the input parsers on arbitrary messages (no panic).
+//! the pairing of gaze samples with the depth image of their stamp (independent of arrival
+//! order), and the input parsers on arbitrary messages (no panic).
 #![cfg(feature = "ros2")]
 
 use std::path::{Path, PathBuf};
@@ -10,6 +11,7 @@ use proptest::prelude::*;
 use gazegrammar::ros2::bridge::RecorderFactory;
 use gazegrammar::ros2::config::{ConfigError, NodeConfig};
 use gazegrammar::ros2::inputs::{camera_model, depth_roi};
+use gazegrammar::ros2::pairing::{Paired, Pairing, Unpaired};
 use gazegrammar::ros2::{Bridge, Output};
 use gazegrammar::ros2msg::gazegrammar_msgs::{EngineEvent, GazeSample};
 use gazegrammar::ros2msg::geometry_msgs::{Point, Pose, PoseStamped, Quaternion};
@@ -148,8 +150,15 @@ fn a_reload_that_fails_the_check_is_refused_and_the_grammar_stays() {
 fn stale_inputs_and_pause_hold_new_plans_and_say_so() {
     let mut b = bridge();
     let mut out = Vec::new();
-    b.on_camera_info(camera_info(), &mut out);
-    b.on_depth(&depth(1280, 720), &mut out);
+    // The camera's info and depth image of stamp `t`.
+    let frame = |b: &mut Bridge<NoRecorder>, t: f64, out: &mut Vec<Output>| {
+        let mut info = camera_info();
+        info.header.stamp = Header::at(t, "").stamp;
+        let mut image = depth(1280, 720);
+        image.header.stamp = info.header.stamp;
+        b.on_camera_info(info, out);
+        b.on_depth(image, out);
+    };
     let pose = |t: f64| PoseStamped {
         header: Header::at(t, "world"),
         pose: Pose {
@@ -171,6 +180,7 @@ fn stale_inputs_and_pause_hold_new_plans_and_say_so() {
         y_px: 360.0,
         confidence: 1.0,
     };
+    frame(&mut b, 1.0, &mut out);
     b.on_head_pose(&pose(1.0), &mut out);
     out.clear();
     b.on_gaze(&gaze(1.0), &mut out);
@@ -188,9 +198,11 @@ fn stale_inputs_and_pause_hold_new_plans_and_say_so() {
     // Said once, not at every sample.
     out.clear();
     b.on_head_pose(&pose(1.01), &mut out);
+    frame(&mut b, 1.01, &mut out);
     b.on_gaze(&gaze(1.01), &mut out);
     assert!(!events(&out).iter().any(|e| e.kind == "PlansHeld"));
     // The head pose goes stale.
+    frame(&mut b, 1.2, &mut out);
     out.clear();
     b.on_gaze(&gaze(1.2), &mut out);
     let e = events(&out);
@@ -273,5 +285,149 @@ proptest! {
         let cut = (0..=cut).rev().find(|&i| text.is_char_boundary(i)).unwrap_or(0);
         let mangled = format!("{}{junk}{}", &text[..cut], &text[cut..]);
         let _ = NodeConfig::from_yaml(&mangled, Path::new("config/ros2.yaml"));
+    }
+}
+
+/// One input of the depth pairing.
+#[derive(Clone, Debug)]
+enum Arrival {
+    Info(CameraInfo),
+    Depth(Image),
+    Gaze(GazeSample),
+}
+
+impl Arrival {
+    fn stamp(&self) -> f64 {
+        match self {
+            Arrival::Info(m) => m.header.stamp.seconds(),
+            Arrival::Depth(m) => m.header.stamp.seconds(),
+            Arrival::Gaze(m) => m.header.stamp.seconds(),
+        }
+    }
+    fn topic(&self) -> u8 {
+        match self {
+            Arrival::Info(_) => 0,
+            Arrival::Depth(_) => 1,
+            Arrival::Gaze(_) => 2,
+        }
+    }
+}
+
+/// Gaze samples at 60 Hz; depth images (2×2, placed at column `i` by their camera info and
+/// filled with `i`, so a pair names its depth) at the steps `depth_at` keeps.
+fn pairing_inputs(depth_at: &[bool]) -> Vec<Arrival> {
+    let mut all = Vec::new();
+    for (i, keep) in depth_at.iter().enumerate() {
+        let t = 1.0 + i as f64 / 60.0;
+        if *keep {
+            let mut info = camera_info();
+            info.header = Header::at(t, "scene_camera");
+            info.roi = RegionOfInterest {
+                x_offset: i as u32,
+                y_offset: 0,
+                width: 2,
+                height: 2,
+                do_rectify: false,
+            };
+            let mut image = depth(2, 2);
+            image.header = info.header.clone();
+            image.data = (0..4).flat_map(|_| (i as u16).to_le_bytes()).collect();
+            all.push(Arrival::Info(info));
+            all.push(Arrival::Depth(image));
+        }
+        all.push(Arrival::Gaze(GazeSample {
+            header: Header::at(t, "scene_camera"),
+            time_s: t,
+            x_px: 640.0,
+            y_px: 360.0,
+            confidence: 1.0,
+        }));
+    }
+    all
+}
+
+fn run_pairing(arrivals: &[Arrival], end_s: f64) -> Vec<Paired> {
+    let mut pairing = Pairing::new(40.0, 100.0);
+    let mut out = Vec::new();
+    let flush = Arrival::Gaze(GazeSample {
+        header: Header::at(end_s, "scene_camera"),
+        ..Default::default()
+    });
+    for a in arrivals.iter().chain([&flush]) {
+        match a.clone() {
+            Arrival::Info(m) => pairing.camera_info(m),
+            Arrival::Depth(m) => pairing.depth(m),
+            Arrival::Gaze(m) => pairing.gaze(m),
+        }
+        out.extend(pairing.ready());
+    }
+    out
+}
+
+#[test]
+fn a_gaze_sample_takes_the_depth_of_its_stamp_or_the_nearest_before_within_the_tolerance() {
+    // Depth at steps 0, 1 and 5: steps 2 and 3 (17 and 33 ms after step 1) take step 1's,
+    // step 4 (50 ms, beyond the 40 ms tolerance) has none, step 5 its own.
+    let inputs = pairing_inputs(&[true, true, false, false, false, true]);
+    let paired = run_pairing(&inputs, 10.0);
+    let column: Vec<Option<u32>> = paired[..6]
+        .iter()
+        .map(|p| p.depth.as_ref().ok().map(|d| d.left))
+        .collect();
+    assert_eq!(column, [Some(0), Some(1), Some(1), Some(1), None, Some(5)]);
+    assert!(matches!(
+        paired[4].depth,
+        Err(Unpaired::NoDepth { tolerance_ms }) if tolerance_ms == 40.0
+    ));
+    // A gaze sample whose depth is late waits for it, within the wait: the first depth
+    // image arrives after the first gaze sample and the second camera info.
+    let mut late = inputs.clone();
+    let depth = late
+        .iter()
+        .position(|a| matches!(a, Arrival::Depth(_)))
+        .unwrap();
+    let image = late.remove(depth);
+    late.insert(depth + 2, image);
+    assert!(matches!(late[1], Arrival::Gaze(_)));
+    assert_eq!(run_pairing(&late, 10.0), paired);
+    // Beyond the wait it goes without.
+    let mut lost = inputs.clone();
+    lost.remove(depth);
+    assert!(run_pairing(&lost, 10.0)[0].depth.is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    /// However the topics interleave (each in stamp order, every message at most the wait
+    /// late), the pairs are the same.
+    #[test]
+    fn pairs_depend_on_stamps_not_on_arrival_order(
+        depth_at in prop::collection::vec(prop::bool::weighted(0.6), 1..40),
+        delays in prop::collection::vec(0.0f64..0.0999, 120),
+    ) {
+        let inputs = pairing_inputs(&depth_at);
+        let end_s = 2.0 + depth_at.len() as f64;
+        let in_order = run_pairing(&inputs, end_s);
+        // Arrive at stamp + delay; each topic keeps its own order.
+        let mut keyed: Vec<(f64, usize)> = inputs
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (a.stamp() + delays[i % delays.len()], i))
+            .collect();
+        keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut slots: Vec<Vec<usize>> = vec![Vec::new(); 3];
+        for (slot, (_, i)) in keyed.iter().enumerate() {
+            slots[inputs[*i].topic() as usize].push(slot);
+        }
+        let mut shuffled = vec![None; inputs.len()];
+        for topic in 0..3u8 {
+            let own = inputs.iter().filter(|a| a.topic() == topic);
+            for (slot, a) in slots[topic as usize].iter().zip(own) {
+                shuffled[*slot] = Some(a.clone());
+            }
+        }
+        let shuffled: Vec<Arrival> = shuffled.into_iter().flatten().collect();
+        prop_assert_eq!(run_pairing(&shuffled, end_s), in_order);
     }
 }

@@ -200,6 +200,9 @@ fn node_config(dir: &Path, arm: &str) -> (PathBuf, Value) {
     }
     config["topics"] = serde_yaml::Value::Mapping(yaml_topics);
     config["devices"]["arm"] = arm.into();
+    // The peer plays four times real time: a depth image DDS retransmits is waited for up to
+    // a second of stamp time.
+    config["depth"]["wait_ms"] = 1000.into();
     for (key, file) in [
         ("grammar", "grammars/assist.grammar"),
         ("objects", "objects.yaml"),
@@ -417,20 +420,14 @@ fn check_gaze_points(recorded: &Recorded, result: &Value) {
         reference.len()
     );
     let offset = reference.len() - received.len();
-    // Reliable DDS retransmits a lost datagram later, so under load a gaze sample can meet
-    // the previous depth image: allow 2% of the points to differ, none by more than 5 cm.
-    let mut differ = 0;
+    // Each gaze sample meets the depth image of its own stamp, however late DDS delivers it:
+    // every point is the in-process one (to a micrometre: the head poses travel with
+    // nanosecond stamps).
     for ((t, p), (rt, rp)) in received.iter().zip(&reference[offset..]) {
         assert!((t - rt).abs() < 1e-6, "stamp {t} vs {rt}");
         let d = (0..3).map(|i| (p[i] - rp[i]).powi(2)).sum::<f64>().sqrt();
-        assert!(d < 0.05, "gaze point at {t}: {p:?} vs in-process {rp:?}");
-        differ += usize::from(d >= 1e-6);
+        assert!(d < 1e-6, "gaze point at {t}: {p:?} vs in-process {rp:?}");
     }
-    assert!(
-        differ * 50 <= received.len(),
-        "{differ} of {} gaze points differ from the in-process ones",
-        received.len()
-    );
 }
 
 fn check_recording(python: &Path, file: &Path) {

@@ -192,7 +192,7 @@ fn a_pick_and_place_moves_the_ursim_arm_to_every_target() {
             }
             bridge.on_glove_state(&glove.state(t_s), &mut out);
             bridge.on_camera_info(m.camera_info, &mut out);
-            bridge.on_depth(&m.depth, &mut out);
+            bridge.on_depth(m.depth, &mut out);
             bridge.on_head_pose(&m.head_pose, &mut out);
             let every_sixth = i % 6 == 0;
             match (&m.detections, &last_detections) {

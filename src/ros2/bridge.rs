@@ -3,8 +3,9 @@
 //! messages act at the newest stamp seen), so the same messages give the same outputs.
 //!
 //! The session is built when the first camera info arrives (its intrinsics make the gaze
-//! rig). Each gaze sample gives its 3D gaze point at once, then — while the [`Gate`] is open
-//! — its observation goes to the engine, then a control tick polls the devices.
+//! rig). Each gaze sample is paired with the depth image of its stamp ([`Pairing`]; it may
+//! wait for a late one), then gives its 3D gaze point, then — while the [`Gate`] is open —
+//! its observation goes to the engine, then a control tick polls the devices.
 
 use crate::catalog::Catalog;
 use crate::drivers::sim::{SimArm, SimArmConfig, SimGlove, SimGloveConfig};
@@ -28,7 +29,7 @@ use crate::ros2msg::std_msgs::Header;
 use crate::ros2msg::tf2_msgs::TFMessage;
 use crate::ros2msg::vision_msgs::Detection2DArray;
 use crate::ros2msg::visualization_msgs::MarkerArray;
-use crate::session::{DepthRoi, NoRecorder, Recorder, Session};
+use crate::session::{NoRecorder, Recorder, Session};
 
 use super::arm::TopicArmHandle;
 use super::check::{Checked, check};
@@ -37,7 +38,8 @@ use super::devices::{NodeArm, NodeDevices, NodeGlove};
 use super::error::NodeError;
 use super::gate::{Gate, Watched};
 use super::glove::TopicGloveHandle;
-use super::inputs::{camera_model, depth_roi};
+use super::inputs::camera_model;
+use super::pairing::{Paired, Pairing};
 use super::viz;
 
 /// One message the node publishes, by topic.
@@ -85,8 +87,7 @@ pub struct Bridge<R: Recorder = NoRecorder> {
     glove: Option<TopicGloveHandle>,
     arm: Option<TopicArmHandle>,
     rig: Option<GazeRig>,
-    camera_info: Option<CameraInfo>,
-    depth: Option<DepthRoi>,
+    pairing: Pairing,
     head: Option<PoseSample>,
     gate: Gate,
     now_s: f64,
@@ -107,6 +108,7 @@ impl<R: Recorder> Bridge<R> {
             arm: devices.arm_topics.is_some(),
         };
         let gate = Gate::new(&config.staleness_ms, watched);
+        let pairing = Pairing::new(config.depth.tolerance_ms, config.depth.wait_ms);
         Ok(Bridge {
             parts: Some(Parts {
                 arm: devices.arm,
@@ -120,8 +122,7 @@ impl<R: Recorder> Bridge<R> {
             glove: devices.glove_topics,
             arm: devices.arm_topics,
             rig: None,
-            camera_info: None,
-            depth: None,
+            pairing,
             head: None,
             gate,
             now_s: f64::NEG_INFINITY,
@@ -172,7 +173,8 @@ impl<R: Recorder> Bridge<R> {
         }));
     }
 
-    /// A camera info: the first one builds the session; later ones place depth images.
+    /// A camera info: the first one builds the session; each places the depth images of its
+    /// stamp (and later ones until the next).
     pub fn on_camera_info(&mut self, info: CameraInfo, out: &mut Vec<Output>) {
         if self.session.is_none() {
             match self.build_session(&info) {
@@ -187,7 +189,8 @@ impl<R: Recorder> Bridge<R> {
                 }
             }
         }
-        self.camera_info = Some(info);
+        self.pairing.camera_info(info);
+        self.pair(out);
     }
 
     fn build_session(&mut self, info: &CameraInfo) -> Result<(), String> {
@@ -245,20 +248,17 @@ impl<R: Recorder> Bridge<R> {
         ))
     }
 
-    /// A depth image, placed by the newest camera info.
-    pub fn on_depth(&mut self, image: &Image, out: &mut Vec<Output>) {
-        let Some(info) = &self.camera_info else {
-            self.notice(
+    /// A depth image, kept by its stamp for the gaze samples.
+    pub fn on_depth(&mut self, image: Image, out: &mut Vec<Output>) {
+        if self.session.is_none() {
+            return self.notice(
                 "InputRefused",
                 "depth image before any camera_info".into(),
                 out,
             );
-            return;
-        };
-        match depth_roi(image, info) {
-            Ok(roi) => self.depth = Some(roi),
-            Err(e) => self.notice("InputRefused", e.to_string(), out),
         }
+        self.pairing.depth(image);
+        self.pair(out);
     }
 
     /// A head pose (world frame).
@@ -313,8 +313,8 @@ impl<R: Recorder> Bridge<R> {
         }
     }
 
-    /// A gaze sample: its 3D gaze point, then (gate open) its observation and the engine's
-    /// events, then a control tick.
+    /// A gaze sample: once paired with its depth, its 3D gaze point, then (gate open) its
+    /// observation and the engine's events, then a control tick.
     pub fn on_gaze(&mut self, message: &gg::GazeSample, out: &mut Vec<Output>) {
         let sample = GazeSample::from(message);
         if !sample.is_well_formed() {
@@ -323,8 +323,25 @@ impl<R: Recorder> Bridge<R> {
         if self.session.is_none() {
             return;
         }
-        let Some(depth) = self.depth.take() else {
-            return self.notice("InputRefused", "gaze sample before any depth".into(), out);
+        self.pairing.gaze(message.clone());
+        self.pair(out);
+    }
+
+    /// Runs the gaze samples that have their depth now.
+    fn pair(&mut self, out: &mut Vec<Output>) {
+        for paired in self.pairing.ready() {
+            self.gaze(paired, out);
+        }
+    }
+
+    fn gaze(&mut self, Paired { gaze, depth }: Paired, out: &mut Vec<Output>) {
+        let sample = GazeSample::from(&gaze);
+        let depth = match depth {
+            Ok(d) => d,
+            Err(e) => {
+                let text = format!("gaze sample at {:.3} s: {e}", sample.time_s);
+                return self.notice("InputRefused", text, out);
+            }
         };
         self.advance(sample.time_s);
         let (shut, news) = self.gate.update(sample.time_s);
@@ -354,7 +371,6 @@ impl<R: Recorder> Bridge<R> {
             .is_open()
             .then(|| session.on_gaze(&sample, &depth, &mut events));
         let ticked = session.tick(sample.time_s, &mut events);
-        self.depth = Some(depth);
         match observed {
             Some(Ok(o)) => {
                 let m = observation(&o, &self.catalog.objects);

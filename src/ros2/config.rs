@@ -345,7 +345,7 @@ impl RigConfig {
     }
 }
 
-/// The depth window around the gaze pixel.
+/// The depth window around the gaze pixel, and how gaze samples are paired with depth images.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DepthConfig {
@@ -355,6 +355,12 @@ pub struct DepthConfig {
     pub min_m: f64,
     /// Farthest valid depth, metres.
     pub max_m: f64,
+    /// A gaze sample takes the depth image stamped nearest at or before it, at most this
+    /// much earlier, milliseconds.
+    pub tolerance_ms: f64,
+    /// How long (in stamp time) a gaze sample waits for a depth image that may still come,
+    /// milliseconds.
+    pub wait_ms: f64,
 }
 
 impl Default for DepthConfig {
@@ -363,6 +369,8 @@ impl Default for DepthConfig {
             window_px: 5,
             min_m: 0.1,
             max_m: 5.0,
+            tolerance_ms: 50.0,
+            wait_ms: 100.0,
         }
     }
 }
@@ -672,6 +680,19 @@ impl NodeConfig {
         })?;
         self.rig.camera_to_head()?;
         self.rig.world_to_base()?;
+        let depth_times = [
+            ("depth.tolerance_ms", self.depth.tolerance_ms),
+            ("depth.wait_ms", self.depth.wait_ms),
+        ];
+        if let Some((field, _)) = depth_times
+            .iter()
+            .find(|(_, v)| !(v.is_finite() && (0.0..=10_000.0).contains(v)))
+        {
+            return Err(ConfigError::Invalid {
+                field,
+                reason: "must be 0 to 10000 milliseconds".to_string(),
+            });
+        }
         let limits = [
             ("staleness_ms.head_pose", self.staleness_ms.head_pose),
             ("staleness_ms.detections", self.staleness_ms.detections),

@@ -20,6 +20,7 @@ pub mod gate;
 pub mod glove;
 pub mod inputs;
 pub mod node;
+pub mod pairing;
 pub mod participant;
 pub mod viz;
 

@@ -296,7 +296,7 @@ impl<R: Recorder> RosNode<R> {
         for incoming in batch {
             match incoming {
                 Incoming::CameraInfo(m) => self.bridge.on_camera_info(*m, &mut out),
-                Incoming::Depth(m) => self.bridge.on_depth(&m, &mut out),
+                Incoming::Depth(m) => self.bridge.on_depth(m, &mut out),
                 Incoming::HeadPose(m) => self.bridge.on_head_pose(&m, &mut out),
                 Incoming::Detections(m) => self.bridge.on_detections(&m, &mut out),
                 Incoming::GloveState(m) => self.bridge.on_glove_state(&m, &mut out),
