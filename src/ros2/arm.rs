@@ -1,7 +1,7 @@
 //! The arm driven through ROS topics: every command that passed the engine's safety layer goes
 //! out as a `gazegrammar_msgs/ActionCommand` with a sequence number, and the arm driver node's
 //! `gazegrammar_msgs/ArmState` comes back. Poll-driven like every [`Arm`]: a poll at `t`
-//! takes the newest state stamped at or before `t`; after a command the arm counts as moving
+//! takes the newest state stamped at or before `t` (to the nanosecond); after a command the arm counts as moving
 //! until a state echoes its sequence number, and then has the driver's status. A motion whose
 //! newest state is older than the staleness limit is a lost arm (a latched
 //! `ConnectionLost` fault, which stops the plan). Reach is checked on the UR10 kinematic twin
@@ -119,6 +119,10 @@ pub enum BadArmState {
 
 /// How many received states are kept for polls that have not caught up.
 const KEEP: usize = 64;
+
+/// A state counts as at or before a poll within this much: stamps carry whole nanoseconds,
+/// so a state stamped with a gaze sample's time may be up to half a nanosecond after it.
+const STAMP_SLACK_S: f64 = 1e-9;
 
 /// The fault of an `ArmState` by its name (`ArmState.msg`); other names are controller faults.
 fn fault(name: &str) -> ArmFault {
@@ -274,7 +278,7 @@ impl Arm for TopicArm {
             .received
             .iter()
             .rev()
-            .find(|r| r.time_s <= now_s)
+            .find(|r| r.time_s <= now_s + STAMP_SLACK_S)
             .copied();
         if newest.is_some() {
             shared.polled = newest;
