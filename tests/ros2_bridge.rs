@@ -291,7 +291,7 @@ proptest! {
 /// One input of the depth pairing.
 #[derive(Clone, Debug)]
 enum Arrival {
-    Info(CameraInfo),
+    Info(Box<CameraInfo>),
     Depth(Image),
     Gaze(GazeSample),
 }
@@ -332,7 +332,7 @@ fn pairing_inputs(depth_at: &[bool]) -> Vec<Arrival> {
             let mut image = depth(2, 2);
             image.header = info.header.clone();
             image.data = (0..4).flat_map(|_| (i as u16).to_le_bytes()).collect();
-            all.push(Arrival::Info(info));
+            all.push(Arrival::Info(Box::new(info)));
             all.push(Arrival::Depth(image));
         }
         all.push(Arrival::Gaze(GazeSample {
@@ -355,7 +355,7 @@ fn run_pairing(arrivals: &[Arrival], end_s: f64) -> Vec<Paired> {
     });
     for a in arrivals.iter().chain([&flush]) {
         match a.clone() {
-            Arrival::Info(m) => pairing.camera_info(m),
+            Arrival::Info(m) => pairing.camera_info(*m),
             Arrival::Depth(m) => pairing.depth(m),
             Arrival::Gaze(m) => pairing.gaze(m),
         }
