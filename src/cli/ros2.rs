@@ -15,18 +15,12 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 
-use gazegrammar::drivers::sim::SimArmConfig;
-use gazegrammar::perception::depth::DepthError;
-use gazegrammar::perception::gaze3d::GazeRig;
-use gazegrammar::perception::head_pose::PoseLimits;
 use gazegrammar::record::writer::create_file;
 use gazegrammar::record::{McapRecorder, Provenance};
 use gazegrammar::ros2::bridge::RecorderFactory;
-use gazegrammar::ros2::config::{ArmDriver, GloveDriver};
 use gazegrammar::ros2::node::RosNode;
 use gazegrammar::ros2::{Bridge, NodeConfig};
-use gazegrammar::session::setup::{self, ArmSetup, GloveKind};
-use gazegrammar::session::{NoRecorder, Recorder, Setup};
+use gazegrammar::session::{NoRecorder, Recorder};
 
 /// Arguments of `gazegrammar ros2`.
 #[derive(Args, Debug)]
@@ -50,27 +44,6 @@ pub struct Ros2Args {
 
 type Shared = Rc<RefCell<McapRecorder<BufWriter<File>>>>;
 
-/// The set-up the node runs (what `Bridge` builds its session from), for the recording.
-fn node_setup(config: &NodeConfig, rig: &GazeRig) -> Result<Setup, DepthError> {
-    Ok(Setup {
-        version: setup::VERSION,
-        source: "ros2".to_string(),
-        rig: rig.into(),
-        depth: (&config.depth.window()?).into(),
-        head_pose: (&PoseLimits::default()).into(),
-        observer: config.gaze,
-        grasp_calibration: config.grasp_calibration,
-        engine: (&config.engine.engine_config()).into(),
-        arm: match config.devices.arm {
-            ArmDriver::Sim => ArmSetup::twin(SimArmConfig::default()),
-        },
-        glove: match config.devices.glove {
-            GloveDriver::Sim => GloveKind::Sim,
-            GloveDriver::Topics => GloveKind::Topics,
-        },
-    })
-}
-
 /// Runs the node.
 pub fn run(args: &Ros2Args) -> ExitCode {
     let config = match NodeConfig::load(&args.config) {
@@ -91,8 +64,7 @@ pub fn run(args: &Ros2Args) -> ExitCode {
         None => Box::new(|_, _, _| Ok(Box::new(NoRecorder))),
         Some(path) => {
             let (path, files, slot) = (path.clone(), config.grammar.clone(), slot.clone());
-            let config = config.clone();
-            Box::new(move |machine, catalog, rig| {
+            Box::new(move |machine, catalog, setup| {
                 let metadata = BTreeMap::from([
                     ("kind".to_string(), "ros2".to_string()),
                     ("grammar".to_string(), machine.name.clone()),
@@ -100,8 +72,7 @@ pub fn run(args: &Ros2Args) -> ExitCode {
                 let provenance =
                     Provenance::read(&files.grammar, &files.objects, &files.actions, metadata)
                         .map_err(|e| e.to_string())?;
-                let setup = node_setup(&config, rig).map_err(|e| e.to_string())?;
-                let recorder = create_file(&path, machine, &catalog.objects, &setup, &provenance)
+                let recorder = create_file(&path, machine, &catalog.objects, setup, &provenance)
                     .map_err(|e| e.to_string())?;
                 let shared = Rc::new(RefCell::new(recorder));
                 *slot.borrow_mut() = Some(shared.clone());

@@ -29,11 +29,12 @@ use crate::ros2msg::std_msgs::Header;
 use crate::ros2msg::tf2_msgs::TFMessage;
 use crate::ros2msg::vision_msgs::Detection2DArray;
 use crate::ros2msg::visualization_msgs::MarkerArray;
-use crate::session::{NoRecorder, Recorder, Session};
+use crate::session::setup::{self, ArmKind, ArmSetup, GloveKind, Transform};
+use crate::session::{NoRecorder, Record, Recorder, Session, Setup};
 
 use super::arm::TopicArmHandle;
 use super::check::{Checked, check};
-use super::config::NodeConfig;
+use super::config::{GloveDriver, NodeConfig};
 use super::devices::{NodeArm, NodeDevices, NodeGlove};
 use super::error::NodeError;
 use super::gate::{Gate, Watched};
@@ -67,8 +68,9 @@ pub enum Output {
 
 type NodeSession<R> = Session<NodeArm, NodeGlove, R>;
 
-/// Makes the session's recorder once the machine, catalogue and gaze rig are known.
-pub type RecorderFactory<R> = Box<dyn FnOnce(&Machine, &Catalog, &GazeRig) -> Result<R, String>>;
+/// Makes the session's recorder once the machine, catalogue and set-up (with the camera's
+/// gaze rig) are known.
+pub type RecorderFactory<R> = Box<dyn FnOnce(&Machine, &Catalog, &Setup) -> Result<R, String>>;
 
 /// The parts a session is built from once the camera is known.
 struct Parts<R> {
@@ -207,7 +209,8 @@ impl<R: Recorder> Bridge<R> {
         let (Some(machine), Some(parts)) = (self.machine.take(), self.parts.take()) else {
             return Err("the recorder could not be made; the node cannot run".to_string());
         };
-        let recorder = (parts.recorder)(&machine, &self.catalog, &rig)
+        let setup = self.setup(&rig, &parts.arm)?;
+        let recorder = (parts.recorder)(&machine, &self.catalog, &setup)
             .map_err(|e| format!("recorder: {e}"))?;
         let parts = Parts {
             arm: parts.arm,
@@ -218,6 +221,35 @@ impl<R: Recorder> Bridge<R> {
         self.session = Some(session);
         self.rig = Some(rig);
         Ok(())
+    }
+
+    /// The set-up the session is built from, as a recording stores it.
+    fn setup(&self, rig: &GazeRig, arm: &NodeArm) -> Result<Setup, String> {
+        let config = &self.config;
+        let (kind, initial_joints) = match arm {
+            NodeArm::Sim(twin) => (ArmKind::Sim, Some(twin.joints())),
+            NodeArm::Ur(_) => (ArmKind::Ur10, None),
+            NodeArm::Topic(_) => (ArmKind::Topics, None),
+        };
+        Ok(Setup {
+            version: setup::VERSION,
+            source: "ros2".to_string(),
+            rig: rig.into(),
+            depth: (&config.depth.window().map_err(|e| e.to_string())?).into(),
+            head_pose: (&PoseLimits::default()).into(),
+            observer: config.gaze,
+            grasp_calibration: config.grasp_calibration,
+            engine: config.engine.clone(),
+            arm: ArmSetup {
+                kind,
+                initial_tool: Transform::of_pose(&arm.pose()),
+                initial_joints,
+            },
+            glove: match config.devices.glove {
+                GloveDriver::Sim => GloveKind::Sim,
+                GloveDriver::Topics => GloveKind::Topics,
+            },
+        })
     }
 
     fn session_from(
@@ -563,7 +595,14 @@ impl<R: Recorder> Bridge<R> {
             self.session = Some(session);
             return Err(format!("{e}; the running grammar stays"));
         }
-        let (engine, recorder) = session.into_parts();
+        let (engine, mut recorder) = session.into_parts();
+        if self.now_s.is_finite() {
+            recorder.record(Record::GrammarReloaded {
+                time_s: self.now_s,
+                machine: &checked.machine,
+                grammar: &checked.source,
+            });
+        }
         let (arm, glove) = engine.into_devices();
         self.catalog = checked.catalog;
         let session = self.session_from(

@@ -14,6 +14,8 @@ pub struct Checked {
     pub machine: Machine,
     /// The catalogue it was checked against.
     pub catalog: Catalog,
+    /// The grammar's text, as checked.
+    pub source: SourceFile,
     /// Warnings that did not refuse it, rendered.
     pub warnings: Vec<String>,
 }
@@ -38,5 +40,6 @@ pub fn check(files: &GrammarFiles, deny_warnings: bool) -> Result<Checked, Strin
         warnings: verification.diagnostics.iter().map(render::human).collect(),
         machine,
         catalog,
+        source,
     })
 }

@@ -11,12 +11,12 @@ use serde::Deserialize;
 use thiserror::Error;
 
 use crate::drivers::ur::arm::UrArmConfig;
-use crate::engine::{Aabb, EngineConfig, KeepOut, SafetyLimits};
 use crate::perception::depth::{DepthError, DepthWindow};
-use crate::perception::frames::{Base, Camera, Frame, Head, Isometry, Point3, World};
+use crate::perception::frames::{Base, Camera, Frame, Head, Isometry, World};
 use crate::perception::grasp_classifier::GraspCalibration;
 use crate::perception::observer::{ConfigError as ObserverConfigError, ObserverConfig};
 use crate::perception::yaml::{YamlError, from_yaml};
+use crate::session::setup::EngineSetup;
 
 /// The whole node configuration.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -51,7 +51,7 @@ pub struct NodeConfig {
     /// The glove's grasp-state thresholds.
     pub grasp_calibration: GraspCalibration,
     /// The engine's safety limits, TCP offset, accelerations and tolerances.
-    pub engine: EngineSection,
+    pub engine: EngineSetup,
     /// How the arm and the glove are driven.
     #[serde(default)]
     pub devices: Devices,
@@ -404,95 +404,6 @@ impl Default for StalenessConfig {
             detections: 500.0,
             glove: 250.0,
             arm: 100.0,
-        }
-    }
-}
-
-/// A box in the base frame, metres.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BoxConfig {
-    /// The lower corner.
-    pub min_m: [f64; 3],
-    /// The upper corner.
-    pub max_m: [f64; 3],
-}
-
-impl BoxConfig {
-    fn aabb(&self) -> Aabb {
-        let [a, b, c] = self.min_m;
-        let [d, e, f] = self.max_m;
-        Aabb::new(Point3::new(a, b, c), Point3::new(d, e, f))
-    }
-}
-
-/// A named keep-out box.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct KeepOutConfig {
-    /// A name for messages.
-    pub name: String,
-    /// The box.
-    #[serde(flatten)]
-    pub zone: BoxConfig,
-}
-
-/// The engine's configuration as written in the file.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EngineSection {
-    /// The TCP stays inside this box.
-    pub workspace: BoxConfig,
-    /// The TCP never enters these boxes.
-    #[serde(default)]
-    pub keep_outs: Vec<KeepOutConfig>,
-    /// Largest TCP speed, m/s.
-    pub max_speed_m_s: f64,
-    /// Largest TCP acceleration, m/s².
-    pub max_acceleration_m_s2: f64,
-    /// Largest tool angular speed, rad/s.
-    pub max_angular_speed_rad_s: f64,
-    /// Largest tool angular acceleration, rad/s².
-    pub max_angular_acceleration_rad_s2: f64,
-    /// The user's grasp point minus the TCP, base frame, metres.
-    pub grasp_offset_m: [f64; 3],
-    /// Acceleration of straight moves, m/s².
-    pub linear_acceleration_m_s2: f64,
-    /// Angular acceleration of tool rotations, rad/s².
-    pub angular_acceleration_rad_s2: f64,
-    /// How much longer than nominal a step may run, seconds.
-    pub step_timeout_margin_s: f64,
-    /// Position tolerance of a finished move, metres.
-    pub position_tolerance_m: f64,
-    /// Angle tolerance of a finished rotation, radians.
-    pub angle_tolerance_rad: f64,
-}
-
-impl EngineSection {
-    /// The engine's configuration (checked by the engine when it is built).
-    pub fn engine_config(&self) -> EngineConfig {
-        EngineConfig {
-            safety: SafetyLimits {
-                workspace: self.workspace.aabb(),
-                keep_outs: self
-                    .keep_outs
-                    .iter()
-                    .map(|k| KeepOut {
-                        name: k.name.clone(),
-                        zone: k.zone.aabb(),
-                    })
-                    .collect(),
-                max_speed_m_s: self.max_speed_m_s,
-                max_acceleration_m_s2: self.max_acceleration_m_s2,
-                max_angular_speed_rad_s: self.max_angular_speed_rad_s,
-                max_angular_acceleration_rad_s2: self.max_angular_acceleration_rad_s2,
-            },
-            grasp_offset_m: Vector3::from(self.grasp_offset_m),
-            linear_acceleration_m_s2: self.linear_acceleration_m_s2,
-            angular_acceleration_rad_s2: self.angular_acceleration_rad_s2,
-            step_timeout_margin_s: self.step_timeout_margin_s,
-            position_tolerance_m: self.position_tolerance_m,
-            angle_tolerance_rad: self.angle_tolerance_rad,
         }
     }
 }

@@ -216,6 +216,8 @@ pub enum ArmKind {
     Sim,
     /// A UR10 over RTDE (`drivers::ur`).
     Ur10,
+    /// An arm driver node behind ROS topics.
+    Topics,
 }
 
 /// Which glove ran.
