@@ -6,7 +6,11 @@
 //! - `decode/60min`: every message read and CDR-decoded to its type (target ≥ 1 M messages/s);
 //! - `record/sim_60s_*`: a minute of session with and without the MCAP recorder (its cost);
 //! - peak memory of `gazegrammar replay` on the 10 and the 60 minute file (`/usr/bin/time`),
-//!   and the Python `mcap` reader decoding the 10 minute file, printed once.
+//!   and the Python `mcap` reader decoding the same 60 minute file, printed once (minutes;
+//!   `GAZEGRAMMAR_BENCH_QUICK=1` leaves these two out while iterating).
+//!
+//! Replay, read and decode are measured twice: `…/cpu` is the thread CPU time
+//! (`common::cpu_time`), the figure to compare on a shared machine; `…/wall` the wall clock.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -17,7 +21,8 @@ use std::process::Command;
 use std::rc::Rc;
 use std::time::Instant;
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
 use gazegrammar::record::replay::replay;
 use gazegrammar::record::writer::create_file;
 use gazegrammar::record::{Item, McapRecorder, Provenance, RecordingReader};
@@ -26,6 +31,10 @@ use gazegrammar::session::Recorder;
 use gazegrammar::sim::setup::load_assist;
 use gazegrammar::sim::world::gaze_rig;
 use gazegrammar::sim::{Noise, SimConfig, Task, World};
+
+mod common;
+
+use common::cpu_time;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
@@ -79,9 +88,12 @@ fn record(minutes: u32) -> PathBuf {
 }
 
 fn messages(path: &Path) -> u64 {
-    RecordingReader::new(BufReader::new(File::open(path).unwrap()))
-        .filter(|i| matches!(i, Ok(Item::Message { .. })))
-        .count() as u64
+    let mut reader = RecordingReader::new(BufReader::new(File::open(path).unwrap()));
+    let mut count = 0;
+    while let Some(item) = reader.next_item() {
+        count += u64::from(matches!(item, Ok(Item::Message { .. })));
+    }
+    count
 }
 
 /// The CDR decoder of a schema: decodes a payload to its type, true when it decodes.
@@ -128,65 +140,71 @@ fn python_decode(file: &Path) {
 import sys, time
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
-t = time.perf_counter(); n = 0
+t = time.perf_counter(); c = time.process_time(); n = 0
 with open(sys.argv[1], 'rb') as f:
     for _ in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages(log_time_order=False):
         n += 1
-d = time.perf_counter() - t
-print(f'{n} messages in {d:.2f} s: {n / d / 1e3:.1f} k messages/s')
+d = time.perf_counter() - t; cpu = time.process_time() - c
+print(f'{n} messages in {cpu:.1f} s CPU ({d:.1f} s wall): {n / cpu / 1e3:.1f} k messages/s of CPU')
 "#;
     match Command::new(python).args(["-c", script]).arg(file).output() {
         Ok(out) if out.status.success() => eprintln!(
-            "Python mcap + mcap-ros2-support decoding the 10 min file: {}",
+            "Python mcap + mcap-ros2-support decoding the 60 min file: {}",
             String::from_utf8_lossy(&out.stdout).trim()
         ),
         _ => eprintln!("Python mcap peer not available (scripts/test-all installs it)"),
     }
 }
 
+/// Benchmarks `f` as `name/cpu` (thread CPU time) and `name/wall` (wall clock).
+fn cpu_and_wall<T>(group: &mut BenchmarkGroup<'_, WallTime>, name: &str, mut f: impl FnMut() -> T) {
+    group.bench_function(format!("{name}/cpu"), |b| {
+        b.iter_custom(|n| cpu_time(n, &mut f))
+    });
+    group.bench_function(format!("{name}/wall"), |b| b.iter(&mut f));
+}
+
 fn benches(c: &mut Criterion) {
     let ten = record(10);
     let hour = record(60);
-    match (replay_rss_kb(&ten), replay_rss_kb(&hour)) {
-        (Some(small), Some(large)) => eprintln!(
-            "peak RSS of `gazegrammar replay`: 10 min file {small} kB, 60 min file {large} kB"
-        ),
-        _ => eprintln!("peak RSS not measured: /usr/bin/time is missing"),
+    if std::env::var_os("GAZEGRAMMAR_BENCH_QUICK").is_none() {
+        match (replay_rss_kb(&ten), replay_rss_kb(&hour)) {
+            (Some(small), Some(large)) => eprintln!(
+                "peak RSS of `gazegrammar replay`: 10 min file {small} kB, 60 min file {large} kB"
+            ),
+            _ => eprintln!("peak RSS not measured: /usr/bin/time is missing"),
+        }
+        python_decode(&hour);
     }
-    // The Python reader decodes some thousand messages a second: the 10 minute file is enough.
-    python_decode(&ten);
     let count = messages(&hour);
 
     let mut group = c.benchmark_group("record");
     group.sample_size(10);
     group.throughput(Throughput::Elements(count));
-    group.bench_function("replay/60min", |b| {
-        b.iter(|| {
-            let report = replay(BufReader::new(File::open(&hour).unwrap()), None).unwrap();
-            assert!(report.divergence.is_none() && report.damage.is_none());
-            report.matched
-        })
+    cpu_and_wall(&mut group, "replay/60min", || {
+        let report = replay(BufReader::new(File::open(&hour).unwrap()), None).unwrap();
+        assert!(report.divergence.is_none() && report.damage.is_none());
+        report.matched
     });
-    group.bench_function("read/60min", |b| b.iter(|| messages(&hour)));
-    group.bench_function("decode/60min", |b| {
-        b.iter(|| {
-            let mut decoded = 0u64;
-            // One decoder per channel, looked up when the channel is declared.
-            let mut decoders = BTreeMap::new();
-            for item in RecordingReader::new(BufReader::new(File::open(&hour).unwrap())) {
-                match item {
-                    Ok(Item::Channel(c)) => {
-                        decoders.insert(c.topic.clone(), decoder(&c.schema));
-                    }
-                    Ok(Item::Message { channel, data, .. }) => {
-                        decoded += u64::from(decoders[&channel.topic](&data));
-                    }
-                    _ => {}
+    cpu_and_wall(&mut group, "read/60min", || messages(&hour));
+    cpu_and_wall(&mut group, "decode/60min", || {
+        let mut decoded = 0u64;
+        // One decoder per channel, looked up when the channel is declared.
+        let mut decoders = BTreeMap::new();
+        let mut reader = RecordingReader::new(BufReader::new(File::open(&hour).unwrap()));
+        while let Some(item) = reader.next_item() {
+            match item {
+                Ok(Item::Channel(c)) => {
+                    decoders.insert(c.topic.clone(), decoder(&c.schema));
                 }
+                Ok(Item::Message { channel, data, .. }) => {
+                    decoded += u64::from(decoders[&channel.topic](data));
+                }
+                _ => {}
             }
-            assert_eq!(decoded, count);
-            decoded
-        })
+        }
+        assert_eq!(decoded, count);
+        decoded
     });
     group.throughput(Throughput::Elements(60 * 60));
     group.bench_function("sim_60s_no_recorder", |b| {

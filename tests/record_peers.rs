@@ -100,10 +100,11 @@ fn mcap_and_rosbags_decode_every_channel_to_the_values_we_wrote() {
 
     let mut topics: BTreeMap<String, Topic> = BTreeMap::new();
     let mut attachments = BTreeMap::new();
-    for item in RecordingReader::new(BufReader::new(File::open(&file).unwrap())) {
+    let mut reader = RecordingReader::new(BufReader::new(File::open(&file).unwrap()));
+    while let Some(item) = reader.next_item() {
         match item.unwrap() {
             Item::Message { channel, data, .. } => {
-                let value = ours(&channel.schema, &data);
+                let value = ours(&channel.schema, data);
                 let d = digest(&value);
                 let t = topics
                     .entry(channel.topic.to_string())

@@ -50,7 +50,8 @@ impl Info {
 pub fn info<R: Read>(source: R) -> Info {
     let mut info = Info::default();
     let mut first = true;
-    for item in RecordingReader::new(source) {
+    let mut reader = RecordingReader::new(source);
+    while let Some(item) = reader.next_item() {
         match item {
             Err(e) => info.damage = Some(e.to_string()),
             Ok(Item::Message {

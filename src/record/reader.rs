@@ -1,8 +1,9 @@
 //! Streaming a recording: records in file order (which our writer keeps in log-time order),
 //! with memory bounded by one chunk, never the file. A truncated or corrupt file yields
-//! everything before the damage, then one typed error.
+//! everything before the damage, then one typed error. Messages are lent, not copied out:
+//! each is valid until the next call.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::io::{self, Read};
 use std::sync::Arc;
 
@@ -44,19 +45,19 @@ pub struct Channel {
     pub encoding: Arc<str>,
 }
 
-/// One record of interest.
+/// One record of interest; a message's channel and payload are lent by the reader.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Item {
+pub enum Item<'a> {
     /// A channel is declared (before its first message).
     Channel(Channel),
     /// A message.
     Message {
         /// Its channel.
-        channel: Arc<Channel>,
+        channel: &'a Channel,
         /// Log time, nanoseconds.
         log_time_ns: u64,
         /// The payload.
-        data: Vec<u8>,
+        data: &'a [u8],
     },
     /// An attachment.
     Attachment {
@@ -74,16 +75,25 @@ pub enum Item {
     },
 }
 
+/// What the reader found: a message (channel id, log time; its payload in `payload`) or
+/// another item.
+enum Found {
+    Message(u16, u64),
+    Other(Item<'static>),
+}
+
 /// Reads a recording's records one by one.
 pub struct RecordingReader<R: Read> {
     source: R,
     reader: LinearReader,
     schemas: BTreeMap<u16, Arc<str>>,
-    channels: BTreeMap<u16, Arc<Channel>>,
+    channels: BTreeMap<u16, Channel>,
     /// Topics whose messages are returned (all when `None`).
     only: Option<Vec<String>>,
     /// Channels whose messages are skipped without a copy.
-    skipped: std::collections::BTreeSet<u16>,
+    skipped: BTreeSet<u16>,
+    /// The payload of the message last returned (reused: no allocation per message).
+    payload: Vec<u8>,
     done: bool,
 }
 
@@ -97,7 +107,8 @@ impl<R: Read> RecordingReader<R> {
             schemas: BTreeMap::new(),
             channels: BTreeMap::new(),
             only: None,
-            skipped: Default::default(),
+            skipped: BTreeSet::new(),
+            payload: Vec::new(),
             done: false,
         }
     }
@@ -110,18 +121,32 @@ impl<R: Read> RecordingReader<R> {
     }
 
     /// The next item; `None` at the end of the file or after an error.
-    pub fn next_item(&mut self) -> Option<Result<Item, ReadError>> {
+    pub fn next_item(&mut self) -> Option<Result<Item<'_>, ReadError>> {
         if self.done {
             return None;
         }
-        let result = self.advance();
-        if !matches!(result, Some(Ok(_))) {
+        let found = self.advance();
+        if !matches!(found, Some(Ok(_))) {
             self.done = true;
         }
-        result
+        Some(match found? {
+            Ok(Found::Message(channel_id, log_time_ns)) => match self.channels.get(&channel_id) {
+                Some(channel) => Ok(Item::Message {
+                    channel,
+                    log_time_ns,
+                    data: &self.payload,
+                }),
+                None => {
+                    self.done = true;
+                    Err(ReadError::UnknownChannel(channel_id))
+                }
+            },
+            Ok(Found::Other(item)) => Ok(item),
+            Err(e) => Err(e),
+        })
     }
 
-    fn advance(&mut self) -> Option<Result<Item, ReadError>> {
+    fn advance(&mut self) -> Option<Result<Found, ReadError>> {
         while let Some(event) = self.reader.next_event() {
             let record = match event {
                 Ok(LinearReadEvent::ReadRequest(need)) => {
@@ -147,14 +172,9 @@ impl<R: Read> RecordingReader<R> {
                     }
                     let mut time = [0; 8];
                     time.copy_from_slice(&head[6..14]);
-                    return Some(match self.channels.get(&channel_id) {
-                        Some(channel) => Ok(Item::Message {
-                            channel: channel.clone(),
-                            log_time_ns: u64::from_le_bytes(time),
-                            data: payload.to_vec(),
-                        }),
-                        None => Err(ReadError::UnknownChannel(channel_id)),
-                    });
+                    self.payload.clear();
+                    self.payload.extend_from_slice(payload);
+                    return Some(Ok(Found::Message(channel_id, u64::from_le_bytes(time))));
                 }
                 Ok(LinearReadEvent::Record { data, opcode }) => mcap::parse_record(opcode, data),
                 Err(e) => return Some(Err(e.into())),
@@ -176,7 +196,7 @@ impl<R: Read> RecordingReader<R> {
                         encoding: c.message_encoding.into(),
                     };
                     // Chunks and the summary declare a channel again.
-                    if self.channels.get(&c.id).map(|c| &**c) != Some(&channel) {
+                    if self.channels.get(&c.id) != Some(&channel) {
                         let wanted = self
                             .only
                             .as_ref()
@@ -186,32 +206,25 @@ impl<R: Read> RecordingReader<R> {
                         } else {
                             self.skipped.insert(c.id);
                         }
-                        self.channels.insert(c.id, Arc::new(channel.clone()));
-                        return Some(Ok(Item::Channel(channel)));
+                        self.channels.insert(c.id, channel.clone());
+                        return Some(Ok(Found::Other(Item::Channel(channel))));
                     }
                 }
                 Ok(Record::Attachment { header, data, .. }) => {
-                    return Some(Ok(Item::Attachment {
+                    return Some(Ok(Found::Other(Item::Attachment {
                         name: header.name,
                         data: data.into_owned(),
-                    }));
+                    })));
                 }
                 Ok(Record::Metadata(m)) => {
-                    return Some(Ok(Item::Metadata {
+                    return Some(Ok(Found::Other(Item::Metadata {
                         name: m.name,
                         entries: m.metadata,
-                    }));
+                    })));
                 }
                 Ok(_) => {}
             }
         }
         None
-    }
-}
-
-impl<R: Read> Iterator for RecordingReader<R> {
-    type Item = Result<Item, ReadError>;
-    fn next(&mut self) -> Option<Self::Item> {
-        self.next_item()
     }
 }

@@ -340,7 +340,7 @@ pub fn replay<R: Read>(
         };
         let time_s = log_time_ns as f64 * 1e-9;
         report.duration_s = report.duration_s.max(time_s);
-        match run.feed(&channel.topic, time_s, &data, &mut report) {
+        match run.feed(&channel.topic, time_s, data, &mut report) {
             Ok(Some(divergence)) => {
                 report.divergence = Some(divergence);
                 return Ok(report);

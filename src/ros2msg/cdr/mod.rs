@@ -1,8 +1,11 @@
 //! CDR payloads as ROS 2 writes them: the 4-byte encapsulation header `00 01 00 00` (CDR,
-//! little-endian) followed by the little-endian CDR body, through the `cdr-encoding` crate
-//! (the one the ROS 2 node's DDS stack uses).
+//! little-endian) followed by the little-endian CDR body (`ser.rs` writes it, `de.rs` reads
+//! it: the layout of the `cdr-encoding` crate the ROS 2 node's DDS stack uses, checked
+//! byte for byte against it and against the Python peers by the tests).
 
-use byteorder::LittleEndian;
+mod de;
+mod ser;
+
 use thiserror::Error;
 
 use super::Message;
@@ -16,26 +19,73 @@ pub enum CdrError {
     /// Fewer than 4 bytes, or a header other than little-endian CDR.
     #[error("not a little-endian CDR payload (header {0:02x?})")]
     Header(Vec<u8>),
-    /// The body does not decode as the message type.
+    /// The body does not decode as the message type (or the message does not encode).
     #[error("{type_name}: {source}")]
     Body {
         /// The ROS 2 type expected.
         type_name: &'static str,
-        /// The decoder's error.
-        source: cdr_encoding::Error,
+        /// What is wrong.
+        source: BodyError,
     },
+}
+
+/// What is wrong with a CDR body (offsets count from the start of the body).
+#[derive(Debug, Error)]
+pub enum BodyError {
+    /// The body ends inside a value.
+    #[error("the body ends inside the value at byte {at}")]
+    End {
+        /// Where the value starts.
+        at: usize,
+    },
+    /// A `bool` byte other than 0 or 1.
+    #[error("boolean byte {0}, not 0 or 1")]
+    Bool(u8),
+    /// A string not ended by a NUL.
+    #[error("the string at byte {at} does not end with a NUL")]
+    Nul {
+        /// Where its bytes start.
+        at: usize,
+    },
+    /// A string that is not UTF-8.
+    #[error("the string at byte {at} is not UTF-8")]
+    Utf8 {
+        /// Where its bytes start.
+        at: usize,
+    },
+    /// A sequence or string longer than CDR's `u32` length.
+    #[error("{0} elements, more than CDR's u32 length")]
+    Length(usize),
+    /// A serde data-model value that ROS 2 messages never hold.
+    #[error("{0} has no CDR form in ROS 2 messages")]
+    Unsupported(&'static str),
+    /// A type's own (de)serialization refused the data.
+    #[error("{0}")]
+    Custom(String),
+}
+
+impl serde::de::Error for BodyError {
+    fn custom<T: std::fmt::Display>(message: T) -> Self {
+        BodyError::Custom(message.to_string())
+    }
+}
+
+impl serde::ser::Error for BodyError {
+    fn custom<T: std::fmt::Display>(message: T) -> Self {
+        BodyError::Custom(message.to_string())
+    }
 }
 
 /// The CDR payload of a message, header included.
 pub fn encode<M: Message>(message: &M) -> Result<Vec<u8>, CdrError> {
-    let mut payload = Vec::with_capacity(64);
+    let mut payload = Vec::with_capacity(128);
     payload.extend_from_slice(&HEADER);
-    cdr_encoding::to_writer::<M, LittleEndian, _>(&mut payload, message).map_err(|source| {
-        CdrError::Body {
+    message
+        .serialize(&mut ser::Serializer::new(&mut payload))
+        .map_err(|source| CdrError::Body {
             type_name: M::TYPE_NAME,
             source,
-        }
-    })?;
+        })?;
     Ok(payload)
 }
 
@@ -44,12 +94,10 @@ pub fn encode<M: Message>(message: &M) -> Result<Vec<u8>, CdrError> {
 pub fn decode<M: Message>(payload: &[u8]) -> Result<M, CdrError> {
     match payload.split_at_checked(4) {
         Some((header, body)) if header == HEADER => {
-            cdr_encoding::from_bytes::<M, LittleEndian>(body)
-                .map(|(message, _)| message)
-                .map_err(|source| CdrError::Body {
-                    type_name: M::TYPE_NAME,
-                    source,
-                })
+            M::deserialize(&mut de::Deserializer::new(body)).map_err(|source| CdrError::Body {
+                type_name: M::TYPE_NAME,
+                source,
+            })
         }
         _ => Err(CdrError::Header(payload.iter().take(4).copied().collect())),
     }
