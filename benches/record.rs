@@ -4,6 +4,8 @@
 //! - `replay/60min`: the whole file replayed through perception and the engine (target < 2 s);
 //! - `read/60min`: every message read (decompressed, MCAP records parsed), not decoded;
 //! - `decode/60min`: every message read and CDR-decoded to its type (target ≥ 1 M messages/s);
+//! - `cdr_only/10min/{ours,cdr-encoding}`: the 10 minute file's payloads, in memory, decoded
+//!   by our CDR and by `cdr-encoding` (RustDDS's), to compare the decoders alone;
 //! - `record/sim_60s_*`: a minute of session with and without the MCAP recorder (its cost);
 //! - peak memory of `gazegrammar replay` on the 10 and the 60 minute file (`/usr/bin/time`),
 //!   and the Python `mcap` reader decoding the same 60 minute file, printed once (minutes;
@@ -96,8 +98,8 @@ fn messages(path: &Path) -> u64 {
     count
 }
 
-/// The CDR decoder of a schema: decodes a payload to its type, true when it decodes.
-fn decoder(schema: &str) -> fn(&[u8]) -> bool {
+/// Our CDR decoder of a schema.
+fn decoder(schema: &str) -> Decoder {
     fn ok<M: Message>(data: &[u8]) -> bool {
         decode::<M>(data).is_ok()
     }
@@ -108,6 +110,38 @@ fn decoder(schema: &str) -> fn(&[u8]) -> bool {
     }
     gazegrammar::with_recorded_types!(by_type);
     |_| false
+}
+
+/// A CDR decoder: decodes a payload to its type, true when it decodes.
+type Decoder = fn(&[u8]) -> bool;
+
+/// Every payload of the file with the decoder of its type: ours, or `cdr-encoding`'s.
+fn payloads(path: &Path, theirs: bool) -> Vec<(Decoder, Vec<u8>)> {
+    fn cdr_encoding<M: Message>(data: &[u8]) -> bool {
+        cdr_encoding::from_bytes::<M, byteorder::LittleEndian>(&data[4..]).is_ok()
+    }
+    let theirs_for = |schema: &str| -> Decoder {
+        macro_rules! by_type {
+            ($($ty:ty),*) => {
+                $( if schema == <$ty as Message>::TYPE_NAME { return cdr_encoding::<$ty>; } )*
+            };
+        }
+        gazegrammar::with_recorded_types!(by_type);
+        |_| false
+    };
+    let mut reader = RecordingReader::new(BufReader::new(File::open(path).unwrap()));
+    let mut out = Vec::new();
+    while let Some(item) = reader.next_item() {
+        if let Ok(Item::Message { channel, data, .. }) = item {
+            let f = if theirs {
+                theirs_for(&channel.schema)
+            } else {
+                decoder(&channel.schema)
+            };
+            out.push((f, data.to_vec()));
+        }
+    }
+    out
 }
 
 /// Max RSS of `gazegrammar replay FILE`, kilobytes, as `/usr/bin/time` reports it (a child
@@ -206,6 +240,19 @@ fn benches(c: &mut Criterion) {
         assert_eq!(decoded, count);
         decoded
     });
+    for (name, theirs) in [("ours", false), ("cdr-encoding", true)] {
+        let all = payloads(&ten, theirs);
+        group.throughput(Throughput::Elements(all.len() as u64));
+        group.bench_function(format!("cdr_only/10min/{name}"), |b| {
+            b.iter_custom(|n| {
+                cpu_time(n, || {
+                    let decoded = all.iter().filter(|(f, data)| f(data)).count();
+                    assert_eq!(decoded, all.len());
+                    decoded
+                })
+            })
+        });
+    }
     group.throughput(Throughput::Elements(60 * 60));
     group.bench_function("sim_60s_no_recorder", |b| {
         b.iter(|| {

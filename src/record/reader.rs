@@ -1,10 +1,13 @@
 //! Streaming a recording: records in file order (which our writer keeps in log-time order),
 //! with memory bounded by one chunk, never the file. A truncated or corrupt file yields
-//! everything before the damage, then one typed error. Messages are lent, not copied out:
-//! each is valid until the next call.
+//! everything before the damage, then one typed error. A chunk is decompressed whole, in one
+//! call, and its records are read in place: messages are lent, not copied out, each valid
+//! until the next call. (Damage is found a chunk at a time: a chunk that is cut short or does
+//! not decompress yields none of its records.)
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 use std::io::{self, Read};
+use std::ops::Range;
 use std::sync::Arc;
 
 use mcap::records::{Record, op};
@@ -14,7 +17,11 @@ use thiserror::Error;
 /// Channel id, sequence, log time and publish time.
 const MESSAGE_HEADER_LEN: usize = 2 + 4 + 8 + 8;
 
-/// The largest record we accept, bytes (a corrupt length cannot make us allocate more).
+/// A record's opcode and length.
+const RECORD_HEADER_LEN: usize = 1 + 8;
+
+/// The largest record, and the largest decompressed chunk, we accept, bytes (a corrupt length
+/// cannot make us allocate more).
 pub const RECORD_LIMIT: usize = 64 << 20;
 
 /// A file that cannot be read further.
@@ -32,6 +39,21 @@ pub enum ReadError {
     /// A message record too short for its header.
     #[error("message record of {0} bytes, shorter than its header")]
     ShortMessage(usize),
+    /// A chunk compressed other than with zstd (or not at all).
+    #[error("chunk compression {0:?} is not supported")]
+    Compression(String),
+    /// A chunk that does not decompress to its stated size (or states more than
+    /// [`RECORD_LIMIT`]).
+    #[error("a chunk does not decompress to its {size} bytes: {reason}")]
+    Chunk {
+        /// The size it states.
+        size: u64,
+        /// What went wrong.
+        reason: String,
+    },
+    /// A record inside a chunk that runs past the chunk's end.
+    #[error("a record at byte {0} of its chunk runs past the chunk's end")]
+    ChunkRecord(usize),
 }
 
 /// A channel of the file.
@@ -75,48 +97,148 @@ pub enum Item<'a> {
     },
 }
 
-/// What the reader found: a message (channel id, log time; its payload in `payload`) or
-/// another item.
+/// What the reader found: a message (channel id, log time, its payload's bytes in `records`)
+/// or another item.
 enum Found {
-    Message(u16, u64),
+    Message(u16, u64, Range<usize>),
     Other(Item<'static>),
+}
+
+/// The schemas and channels declared so far, and which channels are wanted.
+#[derive(Default)]
+struct Channels {
+    schemas: BTreeMap<u16, Arc<str>>,
+    /// Each channel and whether its messages are returned.
+    channels: BTreeMap<u16, (Channel, bool)>,
+    /// Topics whose messages are returned (all when `None`).
+    only: Option<Vec<String>>,
+}
+
+impl Channels {
+    /// Reads the record `opcode` with `body`, found at `offset` of the records buffer; `None`
+    /// for a record of no interest (or a message of a channel not wanted).
+    fn record(
+        &mut self,
+        opcode: u8,
+        body: &[u8],
+        offset: usize,
+    ) -> Result<Option<Found>, ReadError> {
+        match opcode {
+            op::MESSAGE => {
+                // The hot path, read by hand: channel id u16, sequence u32, log time u64,
+                // publish time u64 (little-endian), then the payload.
+                let Some(head) = body.get(..MESSAGE_HEADER_LEN) else {
+                    return Err(ReadError::ShortMessage(body.len()));
+                };
+                let channel_id = u16::from_le_bytes([head[0], head[1]]);
+                match self.channels.get(&channel_id) {
+                    None => Err(ReadError::UnknownChannel(channel_id)),
+                    Some((_, false)) => Ok(None),
+                    Some((_, true)) => {
+                        let mut time = [0; 8];
+                        time.copy_from_slice(&head[6..14]);
+                        let payload = offset + MESSAGE_HEADER_LEN..offset + body.len();
+                        Ok(Some(Found::Message(
+                            channel_id,
+                            u64::from_le_bytes(time),
+                            payload,
+                        )))
+                    }
+                }
+            }
+            op::SCHEMA | op::CHANNEL | op::ATTACHMENT | op::METADATA => {
+                Ok(self.declaration(mcap::parse_record(opcode, body)?))
+            }
+            _ => Ok(None),
+        }
+    }
+
+    fn declaration(&mut self, record: Record<'_>) -> Option<Found> {
+        match record {
+            Record::Schema { header, .. } => {
+                self.schemas.insert(header.id, header.name.into());
+                None
+            }
+            Record::Channel(c) => {
+                let schema = self
+                    .schemas
+                    .get(&c.schema_id)
+                    .cloned()
+                    .unwrap_or_else(|| "".into());
+                let channel = Channel {
+                    topic: c.topic.into(),
+                    schema,
+                    encoding: c.message_encoding.into(),
+                };
+                // Chunks and the summary declare a channel again.
+                if self.channels.get(&c.id).map(|(c, _)| c) == Some(&channel) {
+                    return None;
+                }
+                let wanted = self
+                    .only
+                    .as_ref()
+                    .is_none_or(|only| only.iter().any(|t| **t == *channel.topic));
+                self.channels.insert(c.id, (channel.clone(), wanted));
+                Some(Found::Other(Item::Channel(channel)))
+            }
+            Record::Attachment { header, data, .. } => Some(Found::Other(Item::Attachment {
+                name: header.name,
+                data: data.into_owned(),
+            })),
+            Record::Metadata(m) => Some(Found::Other(Item::Metadata {
+                name: m.name,
+                entries: m.metadata,
+            })),
+            _ => None,
+        }
+    }
+}
+
+/// The opcode and body of the record at the start of `bytes`; `None` when it runs past the
+/// end.
+fn split_record(bytes: &[u8]) -> Option<(u8, &[u8])> {
+    let (head, rest) = bytes.split_at_checked(RECORD_HEADER_LEN)?;
+    let mut len = [0; 8];
+    len.copy_from_slice(&head[1..]);
+    let len = usize::try_from(u64::from_le_bytes(len)).ok()?;
+    Some((head[0], rest.get(..len)?))
 }
 
 /// Reads a recording's records one by one.
 pub struct RecordingReader<R: Read> {
     source: R,
     reader: LinearReader,
-    schemas: BTreeMap<u16, Arc<str>>,
-    channels: BTreeMap<u16, Channel>,
-    /// Topics whose messages are returned (all when `None`).
-    only: Option<Vec<String>>,
-    /// Channels whose messages are skipped without a copy.
-    skipped: BTreeSet<u16>,
-    /// The payload of the message last returned (reused: no allocation per message).
-    payload: Vec<u8>,
+    channels: Channels,
+    /// The records of the chunk being read, decompressed (or the last message found outside
+    /// any chunk); reused, so that reading allocates nothing per chunk or message.
+    records: Vec<u8>,
+    /// Where the next record of `records` starts.
+    at: usize,
+    zstd: Option<zstd::bulk::Decompressor<'static>>,
     done: bool,
 }
 
 impl<R: Read> RecordingReader<R> {
     /// A reader of `source` (the whole file from its first byte).
     pub fn new(source: R) -> Self {
-        let options = LinearReaderOptions::default().with_record_length_limit(RECORD_LIMIT);
+        let options = LinearReaderOptions::default()
+            .with_record_length_limit(RECORD_LIMIT)
+            .with_emit_chunks(true);
         RecordingReader {
             source,
             reader: LinearReader::new_with_options(options),
-            schemas: BTreeMap::new(),
-            channels: BTreeMap::new(),
-            only: None,
-            skipped: BTreeSet::new(),
-            payload: Vec::new(),
+            channels: Channels::default(),
+            records: Vec::new(),
+            at: 0,
+            zstd: None,
             done: false,
         }
     }
 
-    /// Returns only the messages of these topics (the others are not even copied out of
-    /// their chunk); channel declarations, attachments and metadata still come.
+    /// Returns only the messages of these topics (the others are skipped in their chunk);
+    /// channel declarations, attachments and metadata still come.
     pub fn only(mut self, topics: &[&str]) -> Self {
-        self.only = Some(topics.iter().map(|t| t.to_string()).collect());
+        self.channels.only = Some(topics.iter().map(|t| t.to_string()).collect());
         self
     }
 
@@ -130,25 +252,35 @@ impl<R: Read> RecordingReader<R> {
             self.done = true;
         }
         Some(match found? {
-            Ok(Found::Message(channel_id, log_time_ns)) => match self.channels.get(&channel_id) {
-                Some(channel) => Ok(Item::Message {
-                    channel,
-                    log_time_ns,
-                    data: &self.payload,
-                }),
-                None => {
-                    self.done = true;
-                    Err(ReadError::UnknownChannel(channel_id))
-                }
-            },
+            Ok(Found::Message(channel_id, log_time_ns, payload)) => Ok(Item::Message {
+                // `Channels::record` found it declared.
+                channel: self.channels.channels.get(&channel_id).map(|(c, _)| c)?,
+                log_time_ns,
+                data: &self.records[payload],
+            }),
             Ok(Found::Other(item)) => Ok(item),
             Err(e) => Err(e),
         })
     }
 
     fn advance(&mut self) -> Option<Result<Found, ReadError>> {
-        while let Some(event) = self.reader.next_event() {
-            let record = match event {
+        loop {
+            // The records of the current chunk first.
+            if self.at < self.records.len() {
+                let start = self.at;
+                let Some((opcode, body)) = split_record(&self.records[start..]) else {
+                    return Some(Err(ReadError::ChunkRecord(start)));
+                };
+                self.at = start + RECORD_HEADER_LEN + body.len();
+                match self
+                    .channels
+                    .record(opcode, body, start + RECORD_HEADER_LEN)
+                {
+                    Ok(None) => continue,
+                    found => return found.transpose(),
+                }
+            }
+            let found = match self.reader.next_event()? {
                 Ok(LinearReadEvent::ReadRequest(need)) => {
                     let read = loop {
                         match self.source.read(self.reader.insert(need)) {
@@ -160,71 +292,71 @@ impl<R: Read> RecordingReader<R> {
                     self.reader.notify_read(read);
                     continue;
                 }
+                Ok(LinearReadEvent::Record { data, opcode }) if opcode == op::CHUNK => {
+                    let result = mcap::parse_record(opcode, data)
+                        .map_err(ReadError::from)
+                        .and_then(|chunk| match chunk {
+                            Record::Chunk { header, data } => {
+                                decompress(&mut self.zstd, &header, &data, &mut self.records)
+                            }
+                            _ => Ok(()),
+                        });
+                    self.at = 0;
+                    if let Err(e) = result {
+                        return Some(Err(e));
+                    }
+                    continue;
+                }
                 Ok(LinearReadEvent::Record { data, opcode }) if opcode == op::MESSAGE => {
-                    // The hot path, read by hand: channel id u16, sequence u32, log time u64,
-                    // publish time u64 (little-endian), then the payload.
-                    let Some((head, payload)) = data.split_at_checked(MESSAGE_HEADER_LEN) else {
-                        return Some(Err(ReadError::ShortMessage(data.len())));
-                    };
-                    let channel_id = u16::from_le_bytes([head[0], head[1]]);
-                    if self.skipped.contains(&channel_id) {
-                        continue;
-                    }
-                    let mut time = [0; 8];
-                    time.copy_from_slice(&head[6..14]);
-                    self.payload.clear();
-                    self.payload.extend_from_slice(payload);
-                    return Some(Ok(Found::Message(channel_id, u64::from_le_bytes(time))));
+                    // Outside any chunk: copied to where chunk records are read.
+                    self.records.clear();
+                    self.records.extend_from_slice(data);
+                    self.at = self.records.len();
+                    self.channels.record(opcode, &self.records, 0)
                 }
-                Ok(LinearReadEvent::Record { data, opcode }) => mcap::parse_record(opcode, data),
-                Err(e) => return Some(Err(e.into())),
+                Ok(LinearReadEvent::Record { data, opcode }) => {
+                    self.channels.record(opcode, data, 0)
+                }
+                Err(e) => Err(e.into()),
             };
-            match record {
-                Err(e) => return Some(Err(e.into())),
-                Ok(Record::Schema { header, .. }) => {
-                    self.schemas.insert(header.id, header.name.into());
-                }
-                Ok(Record::Channel(c)) => {
-                    let schema = self
-                        .schemas
-                        .get(&c.schema_id)
-                        .cloned()
-                        .unwrap_or_else(|| "".into());
-                    let channel = Channel {
-                        topic: c.topic.into(),
-                        schema,
-                        encoding: c.message_encoding.into(),
-                    };
-                    // Chunks and the summary declare a channel again.
-                    if self.channels.get(&c.id) != Some(&channel) {
-                        let wanted = self
-                            .only
-                            .as_ref()
-                            .is_none_or(|only| only.iter().any(|t| **t == *channel.topic));
-                        if wanted {
-                            self.skipped.remove(&c.id);
-                        } else {
-                            self.skipped.insert(c.id);
-                        }
-                        self.channels.insert(c.id, channel.clone());
-                        return Some(Ok(Found::Other(Item::Channel(channel))));
-                    }
-                }
-                Ok(Record::Attachment { header, data, .. }) => {
-                    return Some(Ok(Found::Other(Item::Attachment {
-                        name: header.name,
-                        data: data.into_owned(),
-                    })));
-                }
-                Ok(Record::Metadata(m)) => {
-                    return Some(Ok(Found::Other(Item::Metadata {
-                        name: m.name,
-                        entries: m.metadata,
-                    })));
-                }
-                Ok(_) => {}
+            match found {
+                Ok(None) => {}
+                found => return found.transpose(),
             }
         }
-        None
     }
+}
+
+/// Decompresses a chunk's records into `records`, in one call.
+fn decompress(
+    zstd: &mut Option<zstd::bulk::Decompressor<'static>>,
+    header: &mcap::records::ChunkHeader,
+    data: &[u8],
+    records: &mut Vec<u8>,
+) -> Result<(), ReadError> {
+    let size = header.uncompressed_size;
+    let failed = |reason: String| ReadError::Chunk { size, reason };
+    let len = usize::try_from(size)
+        .ok()
+        .filter(|&n| n <= RECORD_LIMIT)
+        .ok_or_else(|| failed(format!("more than {RECORD_LIMIT} bytes")))?;
+    records.clear();
+    match header.compression.as_str() {
+        "zstd" => {
+            records.reserve_exact(len);
+            let decompressor = match zstd {
+                Some(d) => d,
+                None => zstd.insert(zstd::bulk::Decompressor::new()?),
+            };
+            decompressor
+                .decompress_to_buffer(data, records)
+                .map_err(|e| failed(e.to_string()))?;
+        }
+        "" => records.extend_from_slice(data),
+        other => return Err(ReadError::Compression(other.to_string())),
+    }
+    if records.len() != len {
+        return Err(failed(format!("{} bytes came out", records.len())));
+    }
+    Ok(())
 }
