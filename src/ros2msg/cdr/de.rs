@@ -20,6 +20,7 @@ impl<'de> Deserializer<'de> {
     }
 
     /// The next `n` bytes.
+    #[inline]
     fn take(&mut self, n: usize) -> Result<&'de [u8], BodyError> {
         let end = self
             .at
@@ -32,6 +33,7 @@ impl<'de> Deserializer<'de> {
     }
 
     /// The next `N`-byte primitive, after the padding that aligns it to `N`.
+    #[inline]
     fn primitive<const N: usize>(&mut self) -> Result<[u8; N], BodyError> {
         let padding = (N - self.at % N) % N;
         let bytes = self.take(padding + N)?;
@@ -41,6 +43,7 @@ impl<'de> Deserializer<'de> {
     }
 
     /// A sequence's or a string's `u32` length.
+    #[inline]
     fn length(&mut self) -> Result<usize, BodyError> {
         Ok(u32::from_le_bytes(self.primitive()?) as usize)
     }

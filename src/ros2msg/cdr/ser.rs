@@ -20,6 +20,7 @@ impl<'a> Serializer<'a> {
     }
 
     /// Writes a `N`-byte primitive after the zero padding that aligns it to `N`.
+    #[inline]
     fn primitive<const N: usize>(&mut self, bytes: [u8; N]) {
         let padding = (N - (self.out.len() - self.start) % N) % N;
         self.out.resize(self.out.len() + padding, 0);
