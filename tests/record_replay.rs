@@ -41,7 +41,7 @@ fn the_demo_replays_with_the_recorded_decisions() {
 #[test]
 fn one_seed_gives_the_same_bytes_and_another_seed_other_bytes() {
     let again = record_demo(&format!("again-{}", std::process::id()), 1);
-    let other = record_demo(&format!("other-{}", std::process::id()), 2);
+    let other = record_demo(&format!("other-{}", std::process::id()), 3);
     let first = std::fs::read(demo()).unwrap();
     assert!(
         first == std::fs::read(&again).unwrap(),

@@ -1,6 +1,7 @@
 //! The simulated glove's sensors tell closing on an object from closing on nothing and from
 //! slipping; closing and opening take time; the noise is seeded.
 
+use gazegrammar::drivers::sim::glove::SAMPLE_RATE_HZ;
 use gazegrammar::drivers::sim::{SimGlove, SimGloveConfig};
 use gazegrammar::engine::{Glove, GloveError, GloveFault, GloveStatus};
 use gazegrammar::perception::grasp::{GloveReading, GraspState};
@@ -121,4 +122,34 @@ fn same_seed_same_readings() {
     };
     assert_eq!(record(7), record(7));
     assert_ne!(record(7), record(8));
+}
+
+#[test]
+fn readings_arrive_at_the_gloves_own_rate_whatever_the_poll_rate() {
+    let mut g = glove();
+    g.contents().set(Some(0.5));
+    g.close(0.0, 0.8).unwrap();
+    // The reading at rest, at time 0, until the first sample.
+    let mut times = vec![0.0];
+    // Polled at the eye tracker's 60 Hz for two seconds.
+    for i in 1..=120 {
+        let now = f64::from(i) / 60.0;
+        let status = g.poll(now).unwrap();
+        let r = g.reading();
+        assert!(r.time_s <= now + 1e-9 && now - r.time_s < 1.0 / SAMPLE_RATE_HZ);
+        // A poll between two samples sees the last sample again, status and all.
+        assert_eq!(g.poll(now).unwrap(), status);
+        assert_eq!(g.reading(), r);
+        if times.last() != Some(&r.time_s) {
+            times.push(r.time_s);
+        }
+    }
+    assert_eq!(times.len(), 101, "{times:?}");
+    for (k, t) in times.iter().enumerate() {
+        let expected = k as f64 / SAMPLE_RATE_HZ;
+        assert!((t - expected).abs() < 1e-9, "sample {k} at {t} s");
+    }
+    // The samples still show the grasp: fingers on the object, forces up, still.
+    assert_eq!(g.status(), GloveStatus::Still);
+    assert!(total_force(&g.reading()) > 10.0);
 }

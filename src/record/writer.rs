@@ -248,8 +248,8 @@ impl<W: Write + Seek> McapRecorder<W> {
                 reading,
                 state,
             } => {
-                let mut message = gg::GloveReading::from(reading);
-                message.header = crate::ros2msg::std_msgs::Header::at(time_s, frames::TOOL);
+                // Stamped when the glove sampled it, logged when the session read it.
+                let message = gg::GloveReading::from(reading);
                 self.write(topics::GLOVE_READING, time_s, &message)?;
                 self.write(
                     topics::GRASP_STATE,

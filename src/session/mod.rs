@@ -32,6 +32,8 @@ pub struct Session<A: Arm, G: Glove, R: Recorder = NoRecorder> {
     engine: Engine<A, G>,
     recorder: R,
     last_gaze_error: Option<GazeError>,
+    /// The time of the last glove reading classified.
+    last_glove_s: Option<f64>,
 }
 
 impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
@@ -55,6 +57,7 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
             engine,
             recorder,
             last_gaze_error: None,
+            last_glove_s: None,
         }
     }
 
@@ -151,17 +154,21 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
         Ok(observation)
     }
 
-    /// A control-loop tick: the glove's grasp state is read and classified, then the engine
-    /// polls the devices and advances its plan.
+    /// A control-loop tick: the glove's reading, when it is a new one (a glove samples at its
+    /// own rate, told apart by the reading's time), is classified and its grasp state given to
+    /// the engine; then the engine polls the devices and advances its plan.
     pub fn tick(&mut self, time_s: f64, events: &mut Vec<Event>) -> Result<(), InputError> {
         let reading = self.engine.glove().reading();
-        let state = self.classifier.update(&reading);
-        self.recorder.record(Record::Glove {
-            time_s,
-            reading: &reading,
-            state,
-        });
-        self.feed(&Input::Grasp { time_s, state }, events)?;
+        if self.last_glove_s != Some(reading.time_s) {
+            self.last_glove_s = Some(reading.time_s);
+            let state = self.classifier.update(&reading);
+            self.recorder.record(Record::Glove {
+                time_s,
+                reading: &reading,
+                state,
+            });
+            self.feed(&Input::Grasp { time_s, state }, events)?;
+        }
         self.feed(&Input::Tick { time_s }, events)?;
         let engine = &self.engine;
         self.recorder.record(Record::Devices(&Devices {

@@ -1,7 +1,9 @@
 //! The simulated glove: fingers that take time to close and open, and sensors that tell
 //! closing on an object (fingers stop early, tension and fingertip forces rise) from closing
 //! on nothing (fingers close fully, no fingertip force) and from slipping (the object leaves,
-//! the fingers close further, the forces fall). Deterministic: its sensor noise is seeded.
+//! the fingers close further, the forces fall). The sensors are sampled on the glove's own
+//! clock at [`SAMPLE_RATE_HZ`]: a poll delivers the latest sample (reading and motion status),
+//! so a reading changes only when a new one arrives. Deterministic: its sensor noise is seeded.
 
 use std::cell::Cell;
 use std::rc::Rc;
@@ -12,6 +14,9 @@ use rand_pcg::Pcg64;
 use super::fault::FaultLine;
 use crate::engine::{Glove, GloveError, GloveFault, GloveStatus};
 use crate::perception::grasp::{GloveReading, GraspState};
+
+/// The rate of the glove's sensor samples, Hz: samples are taken at `k / SAMPLE_RATE_HZ` s.
+pub const SAMPLE_RATE_HZ: f64 = 50.0;
 
 /// The glove's physical constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,6 +107,8 @@ pub struct SimGlove {
     /// The contents as of the last poll.
     object: Option<f64>,
     time_s: f64,
+    /// The index of the last sensor sample (0: the reading at rest at time 0).
+    sample: u64,
     fault: Option<GloveFault>,
     status: GloveStatus,
     reading: GloveReading,
@@ -121,6 +128,7 @@ impl SimGlove {
             fault_line: FaultLine::default(),
             object: None,
             time_s: 0.0,
+            sample: 0,
             fault: None,
             status: GloveStatus::Still,
             reading: GloveReading {
@@ -179,6 +187,68 @@ impl SimGlove {
         }
     }
 
+    /// Moves the fingers on to `time_s`; true when they were moving.
+    fn advance(&mut self, time_s: f64) -> bool {
+        let dt = (time_s - self.time_s).max(0.0);
+        self.time_s = self.time_s.max(time_s);
+        let goal = self.stop_closure();
+        let step = dt / self.config.full_stroke_s;
+        let moving = (goal - self.closure).abs() > 1e-9;
+        self.closure = if goal > self.closure {
+            (self.closure + step).min(goal)
+        } else {
+            (self.closure - step).max(goal)
+        };
+        moving
+    }
+
+    /// One sensor sample at `time_s`: the reading and the motion status.
+    fn sense(&mut self, time_s: f64, moving: bool) {
+        let still = (self.stop_closure() - self.closure).abs() <= 1e-9;
+        self.status = if still {
+            GloveStatus::Still
+        } else {
+            GloveStatus::Moving
+        };
+        let (tension, forces) = if self.holding() {
+            let f = self.config.max_fingertip_force_n;
+            (
+                self.config.max_tension_n * self.force,
+                [f[0] * self.force, f[1] * self.force, f[2] * self.force],
+            )
+        } else if self.target > 0.0 {
+            // Closing on nothing: the hand's stiffness loads the tendon as it closes.
+            (
+                self.config.empty_tension_n * self.closure * self.force.max(0.2),
+                [0.0; 3],
+            )
+        } else {
+            (0.0, [0.0; 3])
+        };
+        let voltage = if moving {
+            self.config.moving_voltage_v
+        } else {
+            tension * self.config.holding_volts_per_n
+        };
+        let noise = [
+            self.noise(),
+            self.noise(),
+            self.noise(),
+            self.noise(),
+            self.noise(),
+        ];
+        self.reading = GloveReading {
+            time_s,
+            tendon_tension: (tension + noise[0]).max(0.0),
+            motor_voltage: (voltage + noise[1]).max(0.0),
+            fingertip_force: [
+                (forces[0] + noise[2]).max(0.0),
+                (forces[1] + noise[3]).max(0.0),
+                (forces[2] + noise[4]).max(0.0),
+            ],
+        };
+    }
+
     fn noise(&mut self) -> f64 {
         let a = self.config.noise;
         if a > 0.0 {
@@ -220,9 +290,8 @@ impl Glove for SimGlove {
         Ok(())
     }
 
+    /// Advances the fingers to `now_s`; the status is the sensors' at the latest sample.
     fn poll(&mut self, now_s: f64) -> Result<GloveStatus, GloveError> {
-        let dt = (now_s - self.time_s).max(0.0);
-        self.time_s = self.time_s.max(now_s);
         if let Some(f) = self.fault_line.take() {
             self.fault = Some(f);
             self.status = GloveStatus::Fault(f);
@@ -231,57 +300,16 @@ impl Glove for SimGlove {
             return Ok(GloveStatus::Fault(f));
         }
         self.object = self.contents.get();
-        let goal = self.stop_closure();
-        let step = dt / self.config.full_stroke_s;
-        let moving = (goal - self.closure).abs() > 1e-9;
-        self.closure = if goal > self.closure {
-            (self.closure + step).min(goal)
-        } else {
-            (self.closure - step).max(goal)
-        };
-        let still = (goal - self.closure).abs() <= 1e-9;
-        self.status = if still {
-            GloveStatus::Still
-        } else {
-            GloveStatus::Moving
-        };
-        let (tension, forces) = if self.holding() {
-            let f = self.config.max_fingertip_force_n;
-            (
-                self.config.max_tension_n * self.force,
-                [f[0] * self.force, f[1] * self.force, f[2] * self.force],
-            )
-        } else if self.target > 0.0 {
-            // Closing on nothing: the hand's stiffness loads the tendon as it closes.
-            (
-                self.config.empty_tension_n * self.closure * self.force.max(0.2),
-                [0.0; 3],
-            )
-        } else {
-            (0.0, [0.0; 3])
-        };
-        let voltage = if moving {
-            self.config.moving_voltage_v
-        } else {
-            tension * self.config.holding_volts_per_n
-        };
-        let noise = [
-            self.noise(),
-            self.noise(),
-            self.noise(),
-            self.noise(),
-            self.noise(),
-        ];
-        self.reading = GloveReading {
-            time_s: self.time_s,
-            tendon_tension: (tension + noise[0]).max(0.0),
-            motor_voltage: (voltage + noise[1]).max(0.0),
-            fingertip_force: [
-                (forces[0] + noise[2]).max(0.0),
-                (forces[1] + noise[3]).max(0.0),
-                (forces[2] + noise[4]).max(0.0),
-            ],
-        };
+        let now_s = self.time_s.max(now_s);
+        // The last sample instant not after now (the epsilon absorbs rounding of `now_s`).
+        let latest = (now_s * SAMPLE_RATE_HZ + 1e-6).floor();
+        if latest > self.sample as f64 {
+            self.sample = latest as u64;
+            let sample_s = latest / SAMPLE_RATE_HZ;
+            let moving = self.advance(sample_s);
+            self.sense(sample_s, moving);
+        }
+        self.advance(now_s);
         Ok(self.status)
     }
 

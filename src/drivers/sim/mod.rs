@@ -1,5 +1,5 @@
 //! In-process simulated twins: a kinematic UR10 and a glove whose sensors respond to what the
-//! hand closes on. Deterministic; driven by `poll(now)`.
+//! hand closes on (sampled at 50 Hz). Deterministic; driven by `poll(now)`.
 
 pub mod arm;
 pub mod fault;
