@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 
 use clap::{Args, ValueEnum};
 
+use gazegrammar::sim::depth::ImageMode;
 use gazegrammar::sim::setup::load;
 use gazegrammar::sim::{Line, Noise, SimConfig, Task, World};
 
@@ -15,9 +16,10 @@ use gazegrammar::sim::{Line, Noise, SimConfig, Task, World};
 #[command(after_help = "Examples:\n  \
     gazegrammar demo\n  \
     gazegrammar demo --task ppp --seed 7\n  \
-    gazegrammar demo --realtime\n\n\
+    gazegrammar demo --realtime\n  \
+    gazegrammar demo --record depth.mcap --depth-images --depth-image-rate 15\n\n\
     Exit status: 0 every task succeeded and the machine ended in its initial state, \
-    1 a task failed, 2 the grammar or catalogue cannot be loaded.")]
+    1 a task failed, 2 the grammar or catalogue cannot be loaded or the recording not made.")]
 pub struct DemoArgs {
     /// The grammar to run.
     #[arg(long, default_value = "grammars/assist.grammar")]
@@ -43,6 +45,16 @@ pub struct DemoArgs {
     /// Where to record the session (MCAP; `gazegrammar replay` and Foxglove read it).
     #[arg(long, default_value = "target/demo.mcap")]
     record: PathBuf,
+    /// Also record whole depth images (`sensor_msgs/Image` 16UC1 mm on
+    /// `/camera/depth/image_rect_raw`, with `/camera/depth/camera_info`).
+    #[arg(long)]
+    depth_images: bool,
+    /// Depth images per second (with `--depth-images`; at most the gaze's 60 Hz).
+    #[arg(long, default_value_t = ImageMode::default().rate_hz, requires = "depth_images")]
+    depth_image_rate: f64,
+    /// Keep every N-th depth pixel in both directions: 1 (1280×720), 2 (640×360), 4, 8, 16.
+    #[arg(long, default_value_t = ImageMode::default().decimation, requires = "depth_images")]
+    depth_image_decimation: u32,
 }
 
 /// The tasks to run.
@@ -75,13 +87,25 @@ pub fn run(args: &DemoArgs) -> ExitCode {
         subject: 0,
         noise,
     };
+    let images = args.depth_images.then_some(ImageMode {
+        decimation: args.depth_image_decimation,
+        rate_hz: args.depth_image_rate,
+    });
+    let mut settings = vec![
+        ("seed", args.seed.to_string()),
+        ("noise", (!args.no_noise).to_string()),
+    ];
+    if let Some(mode) = &images {
+        if let Err(e) = mode.check() {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+        settings.push(("depth_images", format!("{mode:?}")));
+    }
     let recorder = match super::record::create(
         &args.record,
         [&args.grammar, &args.objects, &args.actions],
-        &[
-            ("seed", args.seed.to_string()),
-            ("noise", (!args.no_noise).to_string()),
-        ],
+        &settings,
         &machine,
         &catalog,
     ) {
@@ -99,6 +123,12 @@ pub fn run(args: &DemoArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if let Some(mode) = &images
+        && let Err(e) = world.record_depth_images(mode)
+    {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     let tasks: &[Task] = match args.task {
         TaskChoice::Pp => &[Task::PickPlace],
         TaskChoice::Ppp => &[Task::PickPourPlace],

@@ -3,7 +3,7 @@
 use crate::ros2msg::Message;
 use crate::ros2msg::gazegrammar_msgs as gg;
 use crate::ros2msg::geometry_msgs::{PointStamped, PoseStamped};
-use crate::ros2msg::sensor_msgs::CameraInfo;
+use crate::ros2msg::sensor_msgs::{CameraInfo, Image};
 use crate::ros2msg::tf2_msgs::TFMessage;
 use crate::ros2msg::vision_msgs::Detection2DArray;
 use crate::ros2msg::visualization_msgs::MarkerArray;
@@ -48,9 +48,17 @@ pub const TF: &str = "/tf";
 pub const TF_STATIC: &str = "/tf_static";
 /// Objects, gaze ray and point, tool.
 pub const MARKERS: &str = "/scene/markers";
+/// Whole depth images, `16UC1` in millimetres (an option; as `realsense2_camera` names it).
+pub const DEPTH_IMAGE: &str = "/camera/depth/image_rect_raw";
+/// The depth images' calibration, with each image.
+pub const DEPTH_CAMERA_INFO: &str = "/camera/depth/camera_info";
+
+/// The channels a file has only when the session records them (the depth images); the
+/// others are in every file, with or without messages.
+pub const ON_DEMAND: [&str; 2] = [DEPTH_IMAGE, DEPTH_CAMERA_INFO];
 
 /// Every channel: topic, schema name, schema text.
-pub const ALL: [(&str, &str, &str); 20] = [
+pub const ALL: [(&str, &str, &str); 22] = [
     channel::<gg::GazeSample>(GAZE),
     channel::<gg::DepthRoi>(DEPTH),
     channel::<PointStamped>(GAZE_POINT),
@@ -71,6 +79,8 @@ pub const ALL: [(&str, &str, &str); 20] = [
     channel::<TFMessage>(TF),
     channel::<TFMessage>(TF_STATIC),
     channel::<MarkerArray>(MARKERS),
+    channel::<Image>(DEPTH_IMAGE),
+    channel::<CameraInfo>(DEPTH_CAMERA_INFO),
 ];
 
 const fn channel<M: Message>(topic: &'static str) -> (&'static str, &'static str, &'static str) {
@@ -102,7 +112,8 @@ macro_rules! with_recorded_types {
             $crate::ros2msg::vision_msgs::Detection2DArray,
             $crate::ros2msg::tf2_msgs::TFMessage,
             $crate::ros2msg::visualization_msgs::MarkerArray,
-            $crate::ros2msg::sensor_msgs::CameraInfo
+            $crate::ros2msg::sensor_msgs::CameraInfo,
+            $crate::ros2msg::sensor_msgs::Image
         )
     };
 }

@@ -90,18 +90,10 @@ impl<W: Write + Seek> McapRecorder<W> {
             .chunk_size(Some(1 << 20))
             .create(out)?;
         let mut channels = BTreeMap::new();
-        let mut schemas = BTreeMap::new();
-        let qos = BTreeMap::from([("offered_qos_profiles".to_string(), String::new())]);
-        for (topic, name, text) in topics::ALL {
-            let schema = match schemas.get(name) {
-                Some(&id) => id,
-                None => {
-                    let id = writer.add_schema(name, "ros2msg", text.as_bytes())?;
-                    schemas.insert(name, id);
-                    id
-                }
-            };
-            channels.insert(topic, writer.add_channel(schema, topic, "cdr", &qos)?);
+        for channel in topics::ALL {
+            if !topics::ON_DEMAND.contains(&channel.0) {
+                channels.insert(channel.0, add_channel(&mut writer, channel)?);
+            }
         }
         for (name, text) in &provenance.files {
             writer.attach(&Attachment {
@@ -159,8 +151,17 @@ impl<W: Write + Seek> McapRecorder<W> {
         let Some(writer) = self.writer.as_mut() else {
             return Ok(());
         };
-        let Some(&channel_id) = self.channels.get(topic) else {
-            return Ok(());
+        let channel_id = match self.channels.get(topic) {
+            Some(&id) => id,
+            None => match topics::ALL.iter().find(|c| c.0 == topic) {
+                // A channel of [`topics::ON_DEMAND`], added at its first message.
+                Some(&channel) => {
+                    let id = add_channel(writer, channel)?;
+                    self.channels.insert(channel.0, id);
+                    id
+                }
+                None => return Ok(()),
+            },
         };
         let data = encode(message)?;
         let time = to_nanos(time_s).max(0) as u64;
@@ -182,6 +183,19 @@ impl<W: Write + Seek> McapRecorder<W> {
             Record::Gaze(s) => self.write(topics::GAZE, s.time_s, &gg::GazeSample::from(s)),
             Record::Depth { time_s, roi } => {
                 self.write(topics::DEPTH, time_s, &pconv::depth_roi(time_s, roi))
+            }
+            Record::DepthImage {
+                time_s,
+                image,
+                camera,
+            } => {
+                self.write(
+                    topics::DEPTH_IMAGE,
+                    time_s,
+                    &pconv::depth_image(time_s, image),
+                )?;
+                let info = pconv::camera_info(time_s, frames::SCENE_CAMERA, camera);
+                self.write(topics::DEPTH_CAMERA_INFO, time_s, &info)
             }
             Record::GazePoint { time_s, point } => {
                 self.scene.gaze(Some(point));
@@ -294,6 +308,17 @@ impl<W: Write + Seek> McapRecorder<W> {
             }
         }
     }
+}
+
+/// Adds a channel `(topic, schema name, schema text)` of [`topics::ALL`] (mcap writes each
+/// schema once).
+fn add_channel<W: Write + Seek>(
+    writer: &mut Writer<W>,
+    (topic, name, text): (&str, &str, &str),
+) -> Result<u16, RecordError> {
+    let schema = writer.add_schema(name, "ros2msg", text.as_bytes())?;
+    let qos = BTreeMap::from([("offered_qos_profiles".to_string(), String::new())]);
+    Ok(writer.add_channel(schema, topic, "cdr", &qos)?)
 }
 
 impl<W: Write + Seek> Recorder for McapRecorder<W> {

@@ -11,7 +11,7 @@ pub use recorder::{Devices, NoRecorder, Record, Recorder};
 
 use crate::engine::{Arm, Engine, Event, Glove, Input, InputError};
 use crate::perception::Observation;
-use crate::perception::camera::{Method, Pixel};
+use crate::perception::camera::{CameraModel, Method, Pixel};
 use crate::perception::depth::DepthWindow;
 use crate::perception::detections::{Classified, DetectionFrame};
 use crate::perception::eyetracker::GazeSample;
@@ -99,6 +99,16 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
         self.observer.on_detections(frame)
     }
 
+    /// A whole depth image from `camera` (when a session records them): it is recorded; the
+    /// 3D gaze point uses the depth that comes with each gaze sample.
+    pub fn on_depth_image(&mut self, time_s: f64, image: &DepthRoi, camera: &CameraModel) {
+        self.recorder.record(Record::DepthImage {
+            time_s,
+            image,
+            camera,
+        });
+    }
+
     /// The 3D gaze point of a sample, in the base frame, from the depth around it.
     pub fn gaze_point(
         &self,
@@ -154,10 +164,11 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
         Ok(observation)
     }
 
-    /// A control-loop tick: the glove's reading, when it is a new one (a glove samples at its
-    /// own rate, told apart by the reading's time), is classified and its grasp state given to
-    /// the engine; then the engine polls the devices and advances its plan.
+    /// A control-loop tick: the engine polls the devices and advances its plan; then the
+    /// glove's reading, when it is a new one (a glove samples at its own rate, told apart by
+    /// the reading's time), is classified and its grasp state given to the engine.
     pub fn tick(&mut self, time_s: f64, events: &mut Vec<Event>) -> Result<(), InputError> {
+        self.feed(&Input::Tick { time_s }, events)?;
         let reading = self.engine.glove().reading();
         if self.last_glove_s != Some(reading.time_s) {
             self.last_glove_s = Some(reading.time_s);
@@ -169,7 +180,6 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
             });
             self.feed(&Input::Grasp { time_s, state }, events)?;
         }
-        self.feed(&Input::Tick { time_s }, events)?;
         let engine = &self.engine;
         self.recorder.record(Record::Devices(&Devices {
             time_s,

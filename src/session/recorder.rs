@@ -7,6 +7,7 @@ use super::DepthRoi;
 use crate::engine::{ArmStatus, Event, GloveStatus, Pose};
 use crate::machine::StateId;
 use crate::perception::Observation;
+use crate::perception::camera::CameraModel;
 use crate::perception::detections::DetectionFrame;
 use crate::perception::eyetracker::GazeSample;
 use crate::perception::frames::{Base, Point3};
@@ -32,6 +33,15 @@ pub enum Record<'a> {
         time_s: f64,
         /// The depth around its pixel.
         roi: &'a DepthRoi,
+    },
+    /// A whole depth image (left and top 0), when the session records them.
+    DepthImage {
+        /// When it was taken, seconds.
+        time_s: f64,
+        /// The image.
+        image: &'a DepthRoi,
+        /// The camera that took it.
+        camera: &'a CameraModel,
     },
     /// The 3D gaze point of the sample at `time_s`, when it has one.
     GazePoint {

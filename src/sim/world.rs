@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
-use super::depth::SimDepthCamera;
+use super::depth::{ImageMode, SimDepthCamera};
 use super::detector::SimDetector;
 use super::eye::{self, SimEyeTracker};
 use super::mocap::SimMocap;
@@ -60,6 +60,9 @@ pub enum WorldError {
     /// The observer or depth configuration is invalid.
     #[error("configuration: {0}")]
     Config(String),
+    /// The depth-image mode does not fit the depth camera.
+    #[error(transparent)]
+    ImageMode(#[from] super::depth::ImageModeError),
     /// The engine refused an input (a bug of the simulator's clock).
     #[error("input refused: {0}")]
     Input(#[from] crate::engine::InputError),
@@ -123,17 +126,25 @@ pub struct World {
     head: SimHead,
     eye: SimEyeTracker,
     depth: SimDepthCamera,
+    images: Option<DepthImages>,
     detector: SimDetector,
     mocap: SimMocap,
     hand: HandContents,
     held_offset: Vector3<f64>,
     slip_at_s: Option<f64>,
     noise: Noise,
+    config: SimConfig,
     rng: Pcg64,
     step: u64,
     glove_seen: usize,
     arm_seen: usize,
     narrator: Narrator,
+}
+
+/// The whole depth images a world renders: the decimated camera, every `period` steps.
+struct DepthImages {
+    camera: SimDepthCamera,
+    period: u64,
 }
 
 fn stream(seed: u64, subject: u64, index: u64) -> Pcg64 {
@@ -189,18 +200,34 @@ impl World {
             head: SimHead::new(noise.head_sway_m, &mut head_rng),
             eye: SimEyeTracker::new(noise, camera, stream(config.seed, config.subject, 3)),
             depth: SimDepthCamera::new(noise, camera, stream(config.seed, config.subject, 4)),
+            images: None,
             detector: SimDetector::new(noise, camera, stream(config.seed, config.subject, 5)),
             mocap: SimMocap::new(noise, stream(config.seed, config.subject, 6)),
             hand,
             held_offset: Vector3::zeros(),
             slip_at_s: None,
             noise,
+            config: *config,
             rng: stream(config.seed, config.subject, 7),
             step: 0,
             glove_seen: 0,
             arm_seen: 0,
             narrator: Narrator::default(),
         })
+    }
+
+    /// From the next step on, the depth camera also renders whole images in `mode` and
+    /// hands them to the session (to be recorded). Their noise has its own stream, so the rest
+    /// of the run is the same with or without them.
+    pub fn record_depth_images(&mut self, mode: &ImageMode) -> Result<(), WorldError> {
+        let camera = mode.camera(self.depth.model())?;
+        let period = mode.period(eye::RATE_HZ)?;
+        let rng = stream(self.config.seed, self.config.subject, 8);
+        self.images = Some(DepthImages {
+            camera: SimDepthCamera::new(self.noise, camera, rng),
+            period,
+        });
+        Ok(())
     }
 
     /// Seconds on the simulated clock.
@@ -288,6 +315,13 @@ impl World {
         {
             let frame = self.detector.frame(t, &self.scene, &camera);
             let _ = self.session.on_detections(&frame);
+        }
+        if let Some(images) = self.images.as_mut()
+            && self.step.is_multiple_of(images.period)
+        {
+            let image = images.camera.image(&self.scene, &camera);
+            self.session
+                .on_depth_image(t, &image, images.camera.model());
         }
         let sample = self.eye.sample(t, gaze, &camera);
         let roi = self.depth.roi(

@@ -18,6 +18,11 @@ pub fn record_demo(name: &str, seed: u64) -> PathBuf {
 
 /// Records the demo's `task` (`pp`, `ppp`, `both`) with `seed` to `<test tmp>/<name>.mcap`.
 pub fn record_demo_task(name: &str, seed: u64, task: &str) -> PathBuf {
+    record_demo_with(name, seed, task, &[])
+}
+
+/// [`record_demo_task`] with more arguments of `gazegrammar demo`.
+pub fn record_demo_with(name: &str, seed: u64, task: &str, more: &[&str]) -> PathBuf {
     let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}.mcap"));
     let out = gazegrammar()
         .args([
@@ -29,6 +34,7 @@ pub fn record_demo_task(name: &str, seed: u64, task: &str) -> PathBuf {
             "--record",
         ])
         .arg(&path)
+        .args(more)
         .output()
         .expect("gazegrammar runs");
     assert!(
@@ -45,18 +51,22 @@ pub fn demo() -> &'static Path {
     DEMO.get_or_init(|| record_demo(&format!("demo-{}", std::process::id()), 1))
 }
 
-/// Records pick and place, an emergency stop, two seconds halted, a reset and pick and place
-/// again (seed 3) to `<test tmp>/<name>.mcap`, through the library.
-pub fn record_with_stop(name: &str) -> PathBuf {
-    use std::cell::RefCell;
-    use std::rc::Rc;
+/// The shared recorder of a simulated session.
+pub type SharedRecorder = std::rc::Rc<
+    std::cell::RefCell<gazegrammar::record::McapRecorder<std::io::BufWriter<std::fs::File>>>,
+>;
 
-    use gazegrammar::engine::{EventKind, Input};
+/// A world of the paper's set-up (seed 3, cup and bowl) with `noise`, recording through the
+/// library to `<test tmp>/<name>.mcap`: the world, the recorder (to finish) and the path.
+pub fn recorded_world(
+    name: &str,
+    noise: gazegrammar::sim::Noise,
+) -> (gazegrammar::sim::World, SharedRecorder, PathBuf) {
     use gazegrammar::record::Provenance;
     use gazegrammar::record::writer::create_file;
     use gazegrammar::sim::setup::load_assist;
     use gazegrammar::sim::world::gaze_rig;
-    use gazegrammar::sim::{Noise, SimConfig, Task, World};
+    use gazegrammar::sim::{SimConfig, World};
 
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let (machine, catalog) = load_assist(root).unwrap();
@@ -71,13 +81,13 @@ pub fn record_with_stop(name: &str) -> PathBuf {
     let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}.mcap"));
     let recorder =
         create_file(&path, &machine, &catalog.objects, &gaze_rig(), &provenance).unwrap();
-    let shared = Rc::new(RefCell::new(recorder));
+    let shared = std::rc::Rc::new(std::cell::RefCell::new(recorder));
     let config = SimConfig {
         seed: 3,
         subject: 0,
-        noise: Noise::default(),
+        noise,
     };
-    let mut world = World::with_recorder(
+    let world = World::with_recorder(
         machine,
         catalog,
         &["cup", "bowl"],
@@ -85,6 +95,16 @@ pub fn record_with_stop(name: &str) -> PathBuf {
         Box::new(shared.clone()),
     )
     .unwrap();
+    (world, shared, path)
+}
+
+/// Records pick and place, an emergency stop, two seconds halted, a reset and pick and place
+/// again (seed 3) to `<test tmp>/<name>.mcap`, through the library.
+pub fn record_with_stop(name: &str) -> PathBuf {
+    use gazegrammar::engine::{EventKind, Input};
+    use gazegrammar::sim::{Noise, Task};
+
+    let (mut world, shared, path) = recorded_world(name, Noise::default());
     let mut events = Vec::new();
     world.run_task(Task::PickPlace, &mut |_| {}).unwrap();
     let now = world.now_s();
@@ -106,4 +126,58 @@ pub fn record_with_stop(name: &str) -> PathBuf {
     assert!(events.iter().any(|e| e.kind == EventKind::Halted));
     assert!(events.iter().any(|e| e.kind == EventKind::Reset));
     path
+}
+
+/// A recording with whole depth images and what the world was at its first image.
+pub struct DepthRecording {
+    /// The file.
+    pub path: PathBuf,
+    /// The time of the first image, seconds.
+    pub first_s: f64,
+    /// The true camera pose at the first image.
+    pub pose: gazegrammar::perception::frames::Isometry<
+        gazegrammar::perception::frames::Camera,
+        gazegrammar::perception::frames::Base,
+    >,
+    /// The scene at the first image.
+    pub scene: gazegrammar::sim::scene::Scene,
+}
+
+/// Records three seconds of a user without noise (seed 3) whose gaze sweeps over the cup,
+/// with depth images every `decimation`-th pixel at `rate_hz`, to `<test tmp>/<name>.mcap`,
+/// through the library.
+pub fn record_depth_images(name: &str, decimation: u32, rate_hz: f64) -> DepthRecording {
+    use gazegrammar::perception::frames::Point3;
+    use gazegrammar::sim::Noise;
+    use gazegrammar::sim::depth::ImageMode;
+    use gazegrammar::sim::eye::RATE_HZ;
+
+    let (mut world, shared, path) = recorded_world(name, Noise::off());
+    let mode = ImageMode {
+        decimation,
+        rate_hz,
+    };
+    world.record_depth_images(&mode).unwrap();
+    let cup = world.scene.things[0].solid.centre();
+    let gaze = |t: f64| {
+        Point3::new(
+            cup.x + 0.12 * (3.0 * t).sin(),
+            cup.y + 0.08 * (2.0 * t).cos(),
+            cup.z,
+        )
+    };
+    for _ in 0..mode.period(RATE_HZ).unwrap() {
+        world.step(&gaze(world.now_s()), &mut |_| {}).unwrap();
+    }
+    let (first_s, pose, scene) = (world.now_s(), world.camera_pose(), world.scene.clone());
+    while world.now_s() < 3.0 {
+        world.step(&gaze(world.now_s()), &mut |_| {}).unwrap();
+    }
+    shared.borrow_mut().finish().unwrap();
+    DepthRecording {
+        path,
+        first_s,
+        pose,
+        scene,
+    }
 }

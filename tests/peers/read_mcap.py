@@ -41,6 +41,9 @@ def digest(value):
     if isinstance(value, str):
         return float(len(value))
     if isinstance(value, list):
+        if all(type(v) is int for v in value):
+            # Image bytes: an exact integer sum, fast.
+            return float(sum(value))
         return math.fsum(digest(v) for v in value)
     if isinstance(value, dict):
         return math.fsum(digest(v) for v in value.values())

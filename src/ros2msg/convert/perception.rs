@@ -68,21 +68,42 @@ impl From<&gg::GazeSample> for GazeSample {
 
 /// The depth region of a gaze sample at `time_s`.
 pub fn depth_roi(time_s: f64, roi: &DepthRoi) -> gg::DepthRoi {
-    let data: Vec<u8> = roi.data.iter().flat_map(|d| d.to_le_bytes()).collect();
     gg::DepthRoi {
         header: Header::at(time_s, frames::SCENE_CAMERA),
         x_offset: roi.left,
         y_offset: roi.top,
         unit_m: roi.unit_m,
-        image: Image {
-            header: Header::at(time_s, frames::SCENE_CAMERA),
-            height: roi.height,
-            width: roi.width,
-            encoding: "16UC1".to_string(),
-            is_bigendian: 0,
-            step: roi.width.saturating_mul(2),
-            data,
-        },
+        image: image_16uc1(time_s, roi.width, roi.height, roi.data.iter().copied()),
+    }
+}
+
+/// A depth image as `realsense2_camera` publishes it: `16UC1` in millimetres (0 = no depth),
+/// in the scene camera's frame (the depth image is aligned to it); other units are rescaled.
+pub fn depth_image(time_s: f64, image: &DepthRoi) -> Image {
+    const MM: f64 = 0.001;
+    let scale = image.unit_m / MM;
+    let mm = image.data.iter().map(|&d| {
+        if scale == 1.0 {
+            d
+        } else {
+            (f64::from(d) * scale)
+                .round()
+                .clamp(0.0, f64::from(u16::MAX)) as u16
+        }
+    });
+    image_16uc1(time_s, image.width, image.height, mm)
+}
+
+/// A little-endian `16UC1` image in the scene camera's frame.
+fn image_16uc1(time_s: f64, width: u32, height: u32, data: impl Iterator<Item = u16>) -> Image {
+    Image {
+        header: Header::at(time_s, frames::SCENE_CAMERA),
+        height,
+        width,
+        encoding: "16UC1".to_string(),
+        is_bigendian: 0,
+        step: width.saturating_mul(2),
+        data: data.flat_map(u16::to_le_bytes).collect(),
     }
 }
 
