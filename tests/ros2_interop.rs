@@ -25,7 +25,7 @@ use gazegrammar::perception::frames::{Base, Point3};
 use gazegrammar::sim::scene::{self, box_centre};
 use gazegrammar::sim::setup::load_assist;
 use gazegrammar::sim::task::{Part, part_point};
-use gazegrammar::sim::{Noise, SimConfig, World, detector, rig};
+use gazegrammar::sim::{Noise, SimConfig, World, rig};
 
 /// A network namespace with `lo` up and a veth pair (both ends inside it) carrying an
 /// address and the default route; deleted on drop, also when the test fails.
@@ -191,14 +191,9 @@ fn record_pick_and_place() -> Recorded {
     };
     let mut world = World::new(machine, catalog, &["cup", "bowl"], &config).unwrap();
     let camera = rig::camera();
-    let mut detector = detector::SimDetector::new(
-        Noise::off(),
-        camera,
-        <rand_pcg::Pcg64 as rand::SeedableRng>::seed_from_u64(7),
-    );
     let mut steps = Vec::new();
     let mut gaze_points = Vec::new();
-    let mut step_index = 0u64;
+    let mut glove_s = None;
     let ppx = camera.intrinsics().ppx;
     let mut run = |world: &mut World,
                    max_s: f64,
@@ -209,7 +204,6 @@ fn record_pick_and_place() -> Recorded {
         while world.now_s() < end {
             let g = aim(world);
             world.step(&g, &mut |_| {}).unwrap();
-            step_index += 1;
             let t = world.now_s();
             let (sample, roi) = world.last_input.clone().unwrap();
             let camera_pose = world.camera_pose();
@@ -223,8 +217,8 @@ fn record_pick_and_place() -> Recorded {
                 "pose": {"position": head.translation().as_slice(),
                          "xyzw": [q.i, q.j, q.k, q.w]},
             });
-            if step_index.is_multiple_of((60.0 / detector::RATE_HZ) as u64) {
-                let frame = detector.frame(t, &world.scene, &camera_pose);
+            // The frame the in-process session saw at this step, if it had one.
+            if let Some(frame) = world.last_detections.as_ref().filter(|f| f.time_s == t) {
                 step["detections"] = frame
                     .detections
                     .iter()
@@ -235,17 +229,22 @@ fn record_pick_and_place() -> Recorded {
                     })
                     .collect();
             }
+            // The glove node publishes each sample once (50 Hz), stamped when it was taken.
             let glove = world.engine().glove();
             let r = glove.reading();
-            step["glove"] = json!({
-                "status": match glove.status() {
-                    GloveStatus::Still => 0,
-                    GloveStatus::Moving => 1,
-                    GloveStatus::Fault(_) => 2,
-                },
-                "tension": r.tendon_tension, "voltage": r.motor_voltage,
-                "forces": r.fingertip_force,
-            });
+            if glove_s != Some(r.time_s) {
+                glove_s = Some(r.time_s);
+                step["glove"] = json!({
+                    "status": match glove.status() {
+                        GloveStatus::Still => 0,
+                        GloveStatus::Moving => 1,
+                        GloveStatus::Fault(_) => 2,
+                    },
+                    "time_s": r.time_s,
+                    "tension": r.tendon_tension, "voltage": r.motor_voltage,
+                    "forces": r.fingertip_force,
+                });
+            }
             if let Ok(p) = world.session.gaze_point(&sample, &roi) {
                 gaze_points.push((t, [p.x(), p.y(), p.z()]));
             }

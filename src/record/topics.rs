@@ -32,7 +32,7 @@ pub const EVENT: &str = "/engine/event";
 pub const ACTION_COMMAND: &str = "/action/command";
 /// Plan steps ended.
 pub const ACTION_RESULT: &str = "/action/result";
-/// The glove reading the classifier read.
+/// Each new glove reading (one per glove sample), stamped when sampled.
 pub const GLOVE_READING: &str = "/glove/reading";
 /// The classified grasp.
 pub const GRASP_STATE: &str = "/glove/grasp";

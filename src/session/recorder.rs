@@ -50,7 +50,7 @@ pub enum Record<'a> {
         /// The point, base frame.
         point: &'a Point3<Base>,
     },
-    /// At a tick: the glove reading the classifier read, and its verdict.
+    /// At a tick that brought a new glove reading: the reading, and the classifier's verdict.
     Glove {
         /// The tick's time, seconds.
         time_s: f64,

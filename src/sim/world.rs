@@ -118,6 +118,8 @@ pub struct World {
     pub events: Vec<Event>,
     /// The observation of the latest gaze sample.
     pub last_observation: Option<crate::perception::Observation>,
+    /// The latest detector frame (10 Hz).
+    pub last_detections: Option<crate::perception::detections::DetectionFrame>,
     /// The latest gaze sample and the depth that came with it.
     pub last_input: Option<(
         crate::perception::eyetracker::GazeSample,
@@ -196,6 +198,7 @@ impl World {
             hand_log: HandLog::default(),
             events: Vec::new(),
             last_observation: None,
+            last_detections: None,
             last_input: None,
             head: SimHead::new(noise.head_sway_m, &mut head_rng),
             eye: SimEyeTracker::new(noise, camera, stream(config.seed, config.subject, 3)),
@@ -315,6 +318,7 @@ impl World {
         {
             let frame = self.detector.frame(t, &self.scene, &camera);
             let _ = self.session.on_detections(&frame);
+            self.last_detections = Some(frame);
         }
         if let Some(images) = self.images.as_mut()
             && self.step.is_multiple_of(images.period)

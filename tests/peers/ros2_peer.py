@@ -346,12 +346,13 @@ def head_pose(p, t_s):
 
 
 def glove_state(g, t_s):
+    # Sent with the step at t_s; the reading is stamped when the glove sampled it.
     return GloveState(
         header=header(t_s, "tool"),
         status=g["status"],
         reading=GloveReading(
-            header=header(t_s, "tool"),
-            time_s=t_s,
+            header=header(g["time_s"], "tool"),
+            time_s=g["time_s"],
             tendon_tension_n=g["tension"],
             motor_voltage_v=g["voltage"],
             fingertip_force_n=list(g["forces"]),
