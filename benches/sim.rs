@@ -1,13 +1,20 @@
 //! The simulator's speed against real time: the demo's two tasks, and a full `eval tasks`
 //! (the paper's 5 participants × 5 repeats × {PP, PPP}). The ratio to real time is the
-//! simulated seconds (printed once per benchmark) over the median wall time.
+//! simulated seconds (printed once per benchmark) over the median wall time. Also one whole
+//! depth image in the default mode (640×360), rendered and CDR-encoded, in thread CPU time.
+
+mod common;
 
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gazegrammar::eval::tasks::{self, TaskExperiment};
+use gazegrammar::ros2msg::convert::perception::depth_image;
+use gazegrammar::ros2msg::encode;
+use gazegrammar::sim::depth::{ImageMode, SimDepthCamera};
 use gazegrammar::sim::setup::load_assist;
 use gazegrammar::sim::{Noise, SimConfig, Task, World};
+use rand::SeedableRng;
 
 fn demo(c: &mut Criterion) {
     let (machine, catalog) = load_assist(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap();
@@ -46,5 +53,29 @@ fn eval_tasks(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, demo, eval_tasks);
+fn depth_images(c: &mut Criterion) {
+    let (machine, catalog) = load_assist(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let config = SimConfig {
+        seed: 1,
+        subject: 0,
+        noise: Noise::default(),
+    };
+    let world = World::new(machine, catalog, &["cup", "bowl"], &config).unwrap();
+    let model = ImageMode::default()
+        .camera(&gazegrammar::sim::rig::camera())
+        .unwrap();
+    let mut camera = SimDepthCamera::new(config.noise, model, rand_pcg::Pcg64::seed_from_u64(8));
+    let pose = world.camera_pose();
+    let mut group = c.benchmark_group("sim");
+    group.bench_function("depth_image_640x360_render", |b| {
+        b.iter_custom(|n| common::cpu_time(n, || camera.image(&world.scene, &pose)))
+    });
+    let image = camera.image(&world.scene, &pose);
+    group.bench_function("depth_image_640x360_cdr", |b| {
+        b.iter_custom(|n| common::cpu_time(n, || encode(&depth_image(0.0, &image)).unwrap()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, demo, eval_tasks, depth_images);
 criterion_main!(benches);
