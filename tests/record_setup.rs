@@ -168,39 +168,39 @@ fn drive<A: Arm, G: Glove>(
 ) -> Vec<Event> {
     let mut events = Vec::new();
     let mut gaze = None;
-    let reader = RecordingReader::new(BufReader::new(File::open(inputs).unwrap())).only(&[
+    let mut reader = RecordingReader::new(BufReader::new(File::open(inputs).unwrap())).only(&[
         topics::HEAD_POSE_RAW,
         topics::DETECTIONS_RAW,
         topics::GAZE,
         topics::DEPTH,
         topics::ROBOT_STATE,
     ]);
-    for item in reader {
+    while let Some(item) = reader.next_item() {
         let Item::Message { channel, data, .. } = item.unwrap() else {
             continue;
         };
         match &*channel.topic {
             topics::HEAD_POSE_RAW => {
-                let m: gg::HeadPose = decode(&data).unwrap();
+                let m: gg::HeadPose = decode(data).unwrap();
                 let _ = session.on_head_pose(head((&m).into()));
             }
             topics::DETECTIONS_RAW => {
-                let m: gg::Detections = decode(&data).unwrap();
+                let m: gg::Detections = decode(data).unwrap();
                 let _ = session.on_detections(&(&m).try_into().unwrap());
             }
             topics::GAZE => {
-                let m: gg::GazeSample = decode(&data).unwrap();
+                let m: gg::GazeSample = decode(data).unwrap();
                 gaze = Some((&m).into());
             }
             topics::DEPTH => {
-                let m: gg::DepthRoi = decode(&data).unwrap();
+                let m: gg::DepthRoi = decode(data).unwrap();
                 if let Some(sample) = gaze.take() {
                     let roi = (&m).try_into().unwrap();
                     session.on_gaze(&sample, &roi, &mut events).unwrap();
                 }
             }
             _ => {
-                let m: gg::RobotState = decode(&data).unwrap();
+                let m: gg::RobotState = decode(data).unwrap();
                 session = at_tick(m.time_s, session);
                 session.tick(m.time_s, &mut events).unwrap();
             }
@@ -366,13 +366,15 @@ fn a_reloaded_grammar_replays_from_the_reload_on() {
 
 /// The demo's recorded commands.
 fn demo_commands() -> Vec<gg::ActionCommand> {
-    RecordingReader::new(BufReader::new(File::open(demo()).unwrap()))
-        .only(&[topics::ACTION_COMMAND])
-        .filter_map(|item| match item.unwrap() {
-            Item::Message { data, .. } => Some(decode(&data).unwrap()),
-            _ => None,
-        })
-        .collect()
+    let mut reader = RecordingReader::new(BufReader::new(File::open(demo()).unwrap()))
+        .only(&[topics::ACTION_COMMAND]);
+    let mut commands = Vec::new();
+    while let Some(item) = reader.next_item() {
+        if let Item::Message { data, .. } = item.unwrap() {
+            commands.push(decode(data).unwrap());
+        }
+    }
+    commands
 }
 
 /// Tool rotations commanded after `after_s`.
@@ -394,7 +396,8 @@ fn demo_without_setup() -> Vec<u8> {
         .profile("ros2")
         .create(&mut out)
         .unwrap();
-    for item in RecordingReader::new(bytes.as_slice()) {
+    let mut reader = RecordingReader::new(bytes.as_slice());
+    while let Some(item) = reader.next_item() {
         if let Item::Attachment { name, data } = item.unwrap()
             && name != "setup.yaml"
         {

@@ -108,7 +108,7 @@ fn a_reload_is_recorded_with_the_new_state_names_and_replays() {
         if let Item::Message { channel, data, .. } = item.unwrap()
             && *channel.topic == *topics::ROBOT_STATE
         {
-            let m: RobotState = decode(&data).unwrap();
+            let m: RobotState = decode(data).unwrap();
             if m.time_s <= reload_s {
                 before.insert(m.machine_state);
             } else {

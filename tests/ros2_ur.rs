@@ -148,14 +148,16 @@ fn a_pick_and_place_moves_the_ursim_arm_to_every_target() {
     let mut bridge = Bridge::new(node_config(&sim), factory).unwrap();
     let stream = &recorded.stream;
     let steps = stream["steps"].as_array().unwrap();
-    let tension = |s: &Value| s["glove"]["tension"].as_f64().unwrap();
+    // The glove samples of the stream (not every step has one).
+    let samples: Vec<&Value> = steps.iter().filter_map(|s| s.get("glove")).collect();
+    let tension = |g: &&Value| g["tension"].as_f64().unwrap();
     let mut glove = GloveNode {
-        open: steps[0]["glove"].clone(),
-        closed: steps
+        open: samples[0].clone(),
+        closed: (*samples
             .iter()
             .max_by(|a, b| tension(a).total_cmp(&tension(b)))
-            .unwrap()["glove"]
-            .clone(),
+            .unwrap())
+        .clone(),
         command: None,
     };
     let t0 = steps[0]["t"].as_f64().unwrap();

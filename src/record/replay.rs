@@ -221,8 +221,9 @@ pub struct ReplayOptions<'a> {
     pub setup: Option<&'a Setup>,
 }
 
-/// The commands recorded in the current tick (after its glove reading): the devices were
-/// polled before them.
+/// The commands recorded since the last `/robot/state`, that is in the current tick: the
+/// engine issues plan steps only in a tick, after polling the devices, so the poll saw them
+/// before these commands.
 #[derive(Clone, Copy, Debug, Default)]
 struct TickCommands {
     arm: bool,
@@ -278,7 +279,6 @@ pub fn replay_with<R: Read>(
         topics::OPERATOR_INPUT,
         topics::EVENT,
         topics::ACTION_COMMAND,
-        topics::GRASP_STATE,
         topics::ROBOT_STATE,
     ]);
     let mut sources = Sources::default();
@@ -315,7 +315,7 @@ pub fn replay_with<R: Read>(
         };
         let time_s = log_time_ns as f64 * 1e-9;
         report.duration_s = report.duration_s.max(time_s);
-        match run.feed(&channel.topic, time_s, &data, &mut report) {
+        match run.feed(&channel.topic, time_s, data, &mut report) {
             Ok(Some(divergence)) => {
                 report.divergence = Some(divergence);
                 return Ok(report);
@@ -510,7 +510,6 @@ impl Running {
                     },
                 ));
             }
-            topics::GRASP_STATE => self.tick = TickCommands::default(),
             topics::ACTION_COMMAND => {
                 let m: gg::ActionCommand = decode(data).map_err(cdr)?;
                 match m.primitive {
@@ -529,12 +528,13 @@ impl Running {
                 let t = m.header.stamp.nanos();
                 // The state is read after the tick; a command issued in the tick started after
                 // the poll, which saw the device at rest.
+                let tick = std::mem::take(&mut self.tick);
                 let mut glove = glove_status(&m).map_err(convert)?;
-                if glove == GloveStatus::Moving && self.tick.glove {
+                if glove == GloveStatus::Moving && tick.glove {
                     glove = GloveStatus::Still;
                 }
                 let mut arm = arm_status(&m).map_err(convert)?;
-                if arm == ArmStatus::Moving && self.tick.arm {
+                if arm == ArmStatus::Moving && tick.arm {
                     arm = ArmStatus::Steady;
                 }
                 self.glove.set((glove, (&m.glove).into()));

@@ -13,7 +13,7 @@ pub use setup::{Setup, SetupError};
 
 use crate::engine::{Arm, Engine, Event, Glove, Input, InputError};
 use crate::perception::Observation;
-use crate::perception::camera::{Method, Pixel};
+use crate::perception::camera::{CameraModel, Method, Pixel};
 use crate::perception::depth::DepthWindow;
 use crate::perception::detections::{Classified, DetectionFrame};
 use crate::perception::eyetracker::GazeSample;
@@ -34,6 +34,8 @@ pub struct Session<A: Arm, G: Glove, R: Recorder = NoRecorder> {
     engine: Engine<A, G>,
     recorder: R,
     last_gaze_error: Option<GazeError>,
+    /// The time of the last glove reading classified.
+    last_glove_s: Option<f64>,
 }
 
 impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
@@ -57,6 +59,7 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
             engine,
             recorder,
             last_gaze_error: None,
+            last_glove_s: None,
         }
     }
 
@@ -96,6 +99,16 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
     pub fn on_detections(&mut self, frame: &DetectionFrame) -> Result<Classified, TrackingError> {
         self.recorder.record(Record::Detections(frame));
         self.observer.on_detections(frame)
+    }
+
+    /// A whole depth image from `camera` (when a session records them): it is recorded; the
+    /// 3D gaze point uses the depth that comes with each gaze sample.
+    pub fn on_depth_image(&mut self, time_s: f64, image: &DepthRoi, camera: &CameraModel) {
+        self.recorder.record(Record::DepthImage {
+            time_s,
+            image,
+            camera,
+        });
     }
 
     /// The 3D gaze point of a sample, in the base frame, from the depth around it.
@@ -153,18 +166,22 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
         Ok(observation)
     }
 
-    /// A control-loop tick: the glove's grasp state is read and classified, then the engine
-    /// polls the devices and advances its plan.
+    /// A control-loop tick: the engine polls the devices and advances its plan; then the
+    /// glove's reading, when it is a new one (a glove samples at its own rate, told apart by
+    /// the reading's time), is classified and its grasp state given to the engine.
     pub fn tick(&mut self, time_s: f64, events: &mut Vec<Event>) -> Result<(), InputError> {
-        let reading = self.engine.glove().reading();
-        let state = self.classifier.update(&reading);
-        self.recorder.record(Record::Glove {
-            time_s,
-            reading: &reading,
-            state,
-        });
-        self.feed(&Input::Grasp { time_s, state }, events)?;
         self.feed(&Input::Tick { time_s }, events)?;
+        let reading = self.engine.glove().reading();
+        if self.last_glove_s != Some(reading.time_s) {
+            self.last_glove_s = Some(reading.time_s);
+            let state = self.classifier.update(&reading);
+            self.recorder.record(Record::Glove {
+                time_s,
+                reading: &reading,
+                state,
+            });
+            self.feed(&Input::Grasp { time_s, state }, events)?;
+        }
         let engine = &self.engine;
         self.recorder.record(Record::Devices(&Devices {
             time_s,

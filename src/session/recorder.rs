@@ -8,6 +8,7 @@ use crate::engine::{ArmStatus, Event, GloveStatus, Pose};
 use crate::grammar::SourceFile;
 use crate::machine::{Machine, StateId};
 use crate::perception::Observation;
+use crate::perception::camera::CameraModel;
 use crate::perception::detections::DetectionFrame;
 use crate::perception::eyetracker::GazeSample;
 use crate::perception::frames::{Base, Point3};
@@ -34,6 +35,15 @@ pub enum Record<'a> {
         /// The depth around its pixel.
         roi: &'a DepthRoi,
     },
+    /// A whole depth image (left and top 0), when the session records them.
+    DepthImage {
+        /// When it was taken, seconds.
+        time_s: f64,
+        /// The image.
+        image: &'a DepthRoi,
+        /// The camera that took it.
+        camera: &'a CameraModel,
+    },
     /// The 3D gaze point of the sample at `time_s`, when it has one.
     GazePoint {
         /// The gaze sample's time, seconds.
@@ -41,7 +51,7 @@ pub enum Record<'a> {
         /// The point, base frame.
         point: &'a Point3<Base>,
     },
-    /// At a tick: the glove reading the classifier read, and its verdict.
+    /// At a tick that brought a new glove reading: the reading, and the classifier's verdict.
     Glove {
         /// The tick's time, seconds.
         time_s: f64,
