@@ -1,12 +1,15 @@
 //! `gazegrammar eval gaze|tasks`: the paper's two experiments on the simulated scene.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use gazegrammar::catalog::Catalog;
 use gazegrammar::eval::{gaze, tasks};
+use gazegrammar::machine::Machine;
+use gazegrammar::session::Recorder;
 use gazegrammar::sim::Noise;
 use gazegrammar::sim::setup::load;
 
@@ -15,7 +18,8 @@ use gazegrammar::sim::setup::load;
 #[command(after_help = "Examples:\n  \
     gazegrammar eval gaze --svg gaze.svg\n  \
     gazegrammar eval tasks --format json > tasks.json\n  \
-    gazegrammar eval tasks --subjects 2 --repeats 2 --no-noise")]
+    gazegrammar eval tasks --subjects 2 --repeats 2 --no-noise\n  \
+    gazegrammar eval tasks --record target/trials   # one MCAP file per trial")]
 pub struct EvalArgs {
     #[command(subcommand)]
     experiment: Experiment,
@@ -61,6 +65,10 @@ enum Experiment {
         /// Repeats of each task (the paper: 5).
         #[arg(long, default_value_t = 5)]
         repeats: usize,
+        /// Record every trial to `DIR/s<subject>-<task>-r<repeat>.mcap` (`gazegrammar
+        /// replay` and Foxglove read them).
+        #[arg(long, value_name = "DIR")]
+        record: Option<PathBuf>,
     },
 }
 
@@ -110,7 +118,11 @@ pub fn run(args: &EvalArgs) -> ExitCode {
             };
             (text, gaze::chart(&report))
         }
-        Experiment::Tasks { subjects, repeats } => {
+        Experiment::Tasks {
+            subjects,
+            repeats,
+            ref record,
+        } => {
             let experiment = tasks::TaskExperiment {
                 subjects,
                 repeats,
@@ -118,11 +130,29 @@ pub fn run(args: &EvalArgs) -> ExitCode {
                 noise,
             };
             let bar = Progress::new("trials");
-            let report =
-                match tasks::run(&experiment, &machine, &catalog, &mut |d, n| bar.set(d, n)) {
-                    Ok(r) => r,
-                    Err(e) => return fail(&e),
-                };
+            let progress = &mut |d, n| bar.set(d, n);
+            let report = match record {
+                None => tasks::run(&experiment, &machine, &catalog, progress),
+                Some(dir) => {
+                    if let Err(e) = std::fs::create_dir_all(dir) {
+                        eprintln!("error: {}: {e}", dir.display());
+                        return ExitCode::from(2);
+                    }
+                    let mut trials = TrialFiles {
+                        dir,
+                        files: [&args.grammar, &args.objects, &args.actions],
+                        machine: &machine,
+                        catalog: &catalog,
+                        experiment: &experiment,
+                        open: None,
+                    };
+                    tasks::run_recorded(&experiment, &machine, &catalog, progress, &mut trials)
+                }
+            };
+            let report = match report {
+                Ok(r) => r,
+                Err(e) => return fail(&e),
+            };
             let text = match args.format {
                 Format::Table => report.table(),
                 Format::Json => json(&report),
@@ -174,6 +204,49 @@ impl Drop for Progress {
 fn json(value: &impl serde::Serialize) -> String {
     serde_json::to_string_pretty(value)
         .map_or_else(|e| format!("{{\"error\": \"{e}\"}}"), |s| s + "\n")
+}
+
+/// One MCAP file per trial, in `dir`.
+struct TrialFiles<'a> {
+    dir: &'a Path,
+    files: [&'a Path; 3],
+    machine: &'a Machine,
+    catalog: &'a Catalog,
+    experiment: &'a tasks::TaskExperiment,
+    open: Option<super::record::Shared>,
+}
+
+impl tasks::TrialRecorders for TrialFiles<'_> {
+    fn start(&mut self, trial: &tasks::TrialId) -> Result<Box<dyn Recorder>, String> {
+        let name = format!(
+            "s{}-{}-r{}.mcap",
+            trial.subject,
+            trial.task.code().to_lowercase(),
+            trial.repeat
+        );
+        let settings = [
+            ("experiment", "tasks".to_string()),
+            ("experiment_seed", self.experiment.seed.to_string()),
+            ("seed", trial.seed.to_string()),
+            ("subject", trial.subject.to_string()),
+            ("task", trial.task.code().to_string()),
+            ("repeat", trial.repeat.to_string()),
+            ("noise", (self.experiment.noise != Noise::off()).to_string()),
+        ];
+        let path = self.dir.join(name);
+        let shared =
+            super::record::create(&path, self.files, &settings, self.machine, self.catalog)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        self.open = Some(shared.clone());
+        Ok(Box::new(shared))
+    }
+
+    fn finish(&mut self, _: &tasks::TrialId) -> Result<(), String> {
+        match self.open.take() {
+            Some(shared) => shared.borrow_mut().finish().map_err(|e| e.to_string()),
+            None => Ok(()),
+        }
+    }
 }
 
 fn fail(e: &dyn std::fmt::Display) -> ExitCode {

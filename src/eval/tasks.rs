@@ -6,9 +6,11 @@
 use std::collections::BTreeMap;
 
 use serde::Serialize;
+use thiserror::Error;
 
 use crate::catalog::Catalog;
 use crate::machine::Machine;
+use crate::session::{NoRecorder, Recorder};
 use crate::sim::{Action, Noise, SimConfig, Task, TaskOutcome, World, WorldError};
 
 /// The experiment's size and seed.
@@ -59,32 +61,106 @@ pub struct TaskReport {
     pub simulated_s: f64,
 }
 
+/// One trial's place in the experiment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TrialId {
+    /// Participant, from 1.
+    pub subject: usize,
+    /// The task.
+    pub task: Task,
+    /// Repeat, from 1.
+    pub repeat: usize,
+    /// The trial's own seed (what `gazegrammar demo --seed` would take).
+    pub seed: u64,
+}
+
+/// Where each trial is recorded (the CLI writes one MCAP file per trial).
+pub trait TrialRecorders {
+    /// The recorder of `trial`, before it runs.
+    fn start(&mut self, trial: &TrialId) -> Result<Box<dyn Recorder>, String>;
+    /// `trial` has ended: its recording can be closed.
+    fn finish(&mut self, trial: &TrialId) -> Result<(), String>;
+}
+
+/// Trials recorded nowhere.
+struct Unrecorded;
+
+impl TrialRecorders for Unrecorded {
+    fn start(&mut self, _: &TrialId) -> Result<Box<dyn Recorder>, String> {
+        Ok(Box::new(NoRecorder))
+    }
+    fn finish(&mut self, _: &TrialId) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// Why the experiment stopped.
+#[derive(Debug, Error)]
+pub enum TaskError {
+    /// A trial's world failed.
+    #[error(transparent)]
+    World(#[from] WorldError),
+    /// A trial's recording could not be made or closed.
+    #[error("recording subject {} {} repeat {}: {reason}", .trial.subject, .trial.task.code(), .trial.repeat)]
+    Record {
+        /// The trial.
+        trial: TrialId,
+        /// Why.
+        reason: String,
+    },
+}
+
 /// Runs the experiment; `progress` is called after each trial with (done, total).
 pub fn run(
     experiment: &TaskExperiment,
     machine: &Machine,
     catalog: &Catalog,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<TaskReport, WorldError> {
+) -> Result<TaskReport, TaskError> {
+    run_recorded(experiment, machine, catalog, progress, &mut Unrecorded)
+}
+
+/// [`run`], each trial recorded by `recorders`.
+pub fn run_recorded(
+    experiment: &TaskExperiment,
+    machine: &Machine,
+    catalog: &Catalog,
+    progress: &mut dyn FnMut(usize, usize),
+    recorders: &mut dyn TrialRecorders,
+) -> Result<TaskReport, TaskError> {
     let total = experiment.subjects * experiment.repeats * 2;
     let mut trials = Vec::with_capacity(total);
     let mut simulated_s = 0.0;
     for subject in 1..=experiment.subjects {
         for task in [Task::PickPourPlace, Task::PickPlace] {
             for repeat in 1..=experiment.repeats {
-                let trial_seed = experiment
-                    .seed
-                    .wrapping_mul(1_000_003)
-                    .wrapping_add((repeat as u64) << 8 | u64::from(task == Task::PickPlace));
+                let trial = TrialId {
+                    subject,
+                    task,
+                    repeat,
+                    seed: experiment
+                        .seed
+                        .wrapping_mul(1_000_003)
+                        .wrapping_add((repeat as u64) << 8 | u64::from(task == Task::PickPlace)),
+                };
                 let config = SimConfig {
-                    seed: trial_seed,
+                    seed: trial.seed,
                     subject: subject as u64,
                     noise: experiment.noise,
                 };
-                let mut world =
-                    World::new(machine.clone(), catalog.clone(), &["cup", "bowl"], &config)?;
+                let failed = |reason| TaskError::Record { trial, reason };
+                let recorder = recorders.start(&trial).map_err(failed)?;
+                let mut world = World::with_recorder(
+                    machine.clone(),
+                    catalog.clone(),
+                    &["cup", "bowl"],
+                    &config,
+                    recorder,
+                )?;
                 let outcome = world.run_task(task, &mut |_| {})?;
                 simulated_s += world.now_s();
+                drop(world);
+                recorders.finish(&trial).map_err(failed)?;
                 trials.push(TrialRecord {
                     subject,
                     repeat,
