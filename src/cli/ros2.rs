@@ -37,6 +37,9 @@ pub struct Ros2Args {
     /// Record the session to this MCAP file (`gazegrammar replay` and Foxglove read it).
     #[arg(long, value_name = "FILE")]
     record: Option<PathBuf>,
+    /// Also record every depth image received, whole (`sensor_msgs/Image` + `CameraInfo`).
+    #[arg(long, requires = "record")]
+    depth_images: bool,
     /// Stop after this many seconds without a message (once one has arrived).
     #[arg(long, value_name = "SECONDS")]
     exit_after_idle: Option<f64>,
@@ -80,7 +83,10 @@ pub fn run(args: &Ros2Args) -> ExitCode {
             })
         }
     };
-    let node = Bridge::new(config.clone(), factory).and_then(|b| RosNode::new(&config, b));
+    let node = Bridge::new(config.clone(), factory).and_then(|mut b| {
+        b.record_depth_images(args.depth_images);
+        RosNode::new(&config, b)
+    });
     let mut node = match node {
         Ok(n) => n,
         Err(e) => {

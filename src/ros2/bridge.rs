@@ -39,7 +39,7 @@ use super::devices::{NodeArm, NodeDevices, NodeGlove};
 use super::error::NodeError;
 use super::gate::{Gate, Watched};
 use super::glove::TopicGloveHandle;
-use super::inputs::camera_model;
+use super::inputs::{camera_model, depth_roi};
 use super::pairing::{Paired, Pairing};
 use super::viz;
 
@@ -94,6 +94,7 @@ pub struct Bridge<R: Recorder = NoRecorder> {
     gate: Gate,
     now_s: f64,
     published: Option<(StateId, crate::engine::ArmStatus, GloveStatus)>,
+    record_depth_images: bool,
 }
 
 impl<R: Recorder> Bridge<R> {
@@ -129,6 +130,7 @@ impl<R: Recorder> Bridge<R> {
             gate,
             now_s: f64::NEG_INFINITY,
             published: None,
+            record_depth_images: false,
         })
     }
 
@@ -289,8 +291,40 @@ impl<R: Recorder> Bridge<R> {
                 out,
             );
         }
+        if self.record_depth_images {
+            self.record_depth_image(&image, out);
+        }
         self.pairing.depth(image);
         self.pair(out);
+    }
+
+    /// Also records every depth image received, whole (`sensor_msgs/Image` with the camera
+    /// info that places it), to the session's recorder.
+    pub fn record_depth_images(&mut self, on: bool) {
+        self.record_depth_images = on;
+    }
+
+    fn record_depth_image(&mut self, image: &Image, out: &mut Vec<Output>) {
+        let Some(session) = &mut self.session else {
+            return;
+        };
+        let refused = match self.pairing.info_at(image.header.stamp.nanos()) {
+            None => Some("no camera_info at or before it".to_string()),
+            Some(info) => match (depth_roi(image, info), camera_model(info)) {
+                (Ok(roi), Ok(camera)) => {
+                    session.on_depth_image(image.header.stamp.seconds(), &roi, &camera);
+                    None
+                }
+                (Err(e), _) | (_, Err(e)) => Some(e.to_string()),
+            },
+        };
+        if let Some(why) = refused {
+            self.notice(
+                "InputRefused",
+                format!("depth image not recorded: {why}"),
+                out,
+            );
+        }
     }
 
     /// A head pose (world frame).

@@ -101,6 +101,14 @@ impl Pairing {
         self.infos.insert(ns, info);
     }
 
+    /// The newest camera info at or before `stamp_ns`.
+    pub fn info_at(&self, stamp_ns: i64) -> Option<&CameraInfo> {
+        self.infos
+            .range(..=stamp_ns)
+            .next_back()
+            .map(|(_, info)| info)
+    }
+
     /// A depth image arrived.
     pub fn depth(&mut self, image: Image) {
         let ns = stamp_ns(&image.header);
