@@ -161,7 +161,7 @@ fn a_pick_and_place_moves_the_ursim_arm_to_every_target() {
         command: None,
     };
     let t0 = steps[0]["t"].as_f64().unwrap();
-    let start = Instant::now();
+    let mut start = Instant::now();
     let mut t_s = t0;
     let mut kinds: Vec<String> = Vec::new();
     let mut faults = Vec::new();
@@ -186,8 +186,16 @@ fn a_pick_and_place_moves_the_ursim_arm_to_every_target() {
             }
             let step = of_phase[i.min(of_phase.len() - 1)];
             i += 1;
+            // Stamps advance at most at wall-clock pace (the driver's watchdog counts stamp
+            // time between controller packets): when this thread falls behind, on a loaded
+            // machine, the stamps are delayed instead of sent in a burst.
             let due = start + Duration::from_secs_f64(t_s - t0);
-            std::thread::sleep(due.saturating_duration_since(Instant::now()));
+            let now = Instant::now();
+            if now > due {
+                start += now - due;
+            } else {
+                std::thread::sleep(due - now);
+            }
             let m = step_messages(&stream["camera"], step, t_s);
             if m.detections.is_some() {
                 last_detections = m.detections.clone();
