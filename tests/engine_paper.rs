@@ -5,8 +5,9 @@
 mod engine_world;
 
 use engine_world::World;
-use gazegrammar::drivers::sim::{ArmCommand, GloveCommand};
+use gazegrammar::drivers::sim::ArmCommand;
 use gazegrammar::engine::EventKind;
+use gazegrammar::engine::GloveCommand;
 
 /// What each primitive call was, in order, without its values.
 fn arm_call_names(world: &World) -> Vec<&'static str> {

@@ -5,7 +5,8 @@
 mod engine_world;
 
 use engine_world::World;
-use gazegrammar::drivers::sim::{ArmCommand, GloveCommand};
+use gazegrammar::drivers::sim::ArmCommand;
+use gazegrammar::engine::GloveCommand;
 use gazegrammar::engine::{
     ArmError, ArmFault, DeviceFault, EventKind, FaultReason, GloveFault, IgnoreReason, Input,
     PlanError, SafetyViolation, StepFailure, Unreachable,

@@ -57,3 +57,21 @@ pub trait Glove {
     /// The status at the last poll.
     fn status(&self) -> GloveStatus;
 }
+
+/// A command a glove was given, with the time it was given (the simulated glove and the
+/// glove behind ROS topics keep them).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GloveCommand {
+    /// `close` with a force level.
+    Close {
+        /// When.
+        time_s: f64,
+        /// Force level 0..=1.
+        force: f64,
+    },
+    /// `open`.
+    Open {
+        /// When.
+        time_s: f64,
+    },
+}

@@ -71,7 +71,7 @@ pub use arm::{
 pub use config::{ConfigError, EngineConfig};
 pub use event::{DeviceFault, Event, EventKind, FaultReason, IgnoreReason};
 pub use executor::{Executor, ExecutorConfig, Progress, StepFailure};
-pub use glove::{Glove, GloveError, GloveFault, GloveStatus};
+pub use glove::{Glove, GloveCommand, GloveError, GloveFault, GloveStatus};
 pub use input::{Input, InputError};
 pub use plan::{Plan, PlanError, PlanStep, Primitive};
 pub use pose::Pose;

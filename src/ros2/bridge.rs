@@ -38,7 +38,7 @@ use super::config::{GloveDriver, NodeConfig};
 use super::devices::{NodeArm, NodeDevices, NodeGlove};
 use super::error::NodeError;
 use super::gate::{Gate, Watched};
-use super::glove::TopicGloveHandle;
+use super::glove::{self, TopicGloveHandle};
 use super::inputs::{camera_model, depth_roi};
 use super::pairing::{Paired, Pairing};
 use super::viz;
@@ -486,7 +486,7 @@ impl<R: Recorder> Bridge<R> {
         }
         if let Some(handle) = &self.glove {
             for command in handle.take_commands() {
-                out.push(Output::GloveCommand(command.message(frame)));
+                out.push(Output::GloveCommand(glove::message(&command, frame)));
             }
         }
         let arm = engine.arm();

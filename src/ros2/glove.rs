@@ -7,44 +7,25 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use crate::engine::{Glove, GloveError, GloveFault, GloveStatus};
+use crate::engine::{Glove, GloveCommand, GloveError, GloveFault, GloveStatus};
 use crate::perception::grasp::GloveReading;
 use crate::ros2msg::gazegrammar_msgs::{self as gg, GloveState};
 use crate::ros2msg::std_msgs::Header;
 
-/// A glove command for the glove node.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum GloveCommand {
-    /// Close with a force level 0..=1.
-    Close {
-        /// When, seconds.
-        time_s: f64,
-        /// Force level.
-        force: f64,
-    },
-    /// Open.
-    Open {
-        /// When, seconds.
-        time_s: f64,
-    },
-}
-
-impl GloveCommand {
-    /// As a ROS message.
-    pub fn message(&self, frame: &str) -> gg::ActionCommand {
-        let (time_s, primitive, force) = match *self {
-            GloveCommand::Close { time_s, force } => {
-                (time_s, gg::ActionCommand::PRIMITIVE_GLOVE_CLOSE, force)
-            }
-            GloveCommand::Open { time_s } => (time_s, gg::ActionCommand::PRIMITIVE_GLOVE_OPEN, 0.0),
-        };
-        gg::ActionCommand {
-            header: Header::at(time_s, frame),
-            action: "glove".to_string(),
-            primitive,
-            force,
-            ..Default::default()
+/// A glove command as the ROS message the glove node receives.
+pub fn message(command: &GloveCommand, frame: &str) -> gg::ActionCommand {
+    let (time_s, primitive, force) = match *command {
+        GloveCommand::Close { time_s, force } => {
+            (time_s, gg::ActionCommand::PRIMITIVE_GLOVE_CLOSE, force)
         }
+        GloveCommand::Open { time_s } => (time_s, gg::ActionCommand::PRIMITIVE_GLOVE_OPEN, 0.0),
+    };
+    gg::ActionCommand {
+        header: Header::at(time_s, frame),
+        action: "glove".to_string(),
+        primitive,
+        force,
+        ..Default::default()
     }
 }
 

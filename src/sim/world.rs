@@ -16,10 +16,10 @@ use super::rig::{self, SimHead};
 use super::scene::{Scene, SceneError, Solid};
 use crate::catalog::Catalog;
 use crate::drivers::sim::{
-    ArmCommand, GloveCommand, HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig,
+    ArmCommand, HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig,
 };
 use crate::engine::{
-    Aabb, Arm, Engine, EngineConfig, Event, EventKind, Glove, KeepOut, SafetyLimits,
+    Aabb, Arm, Engine, EngineConfig, Event, EventKind, Glove, GloveCommand, KeepOut, SafetyLimits,
 };
 use crate::machine::Machine;
 use crate::perception::camera::Method;

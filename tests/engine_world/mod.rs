@@ -7,12 +7,11 @@ use std::path::Path;
 
 use gazegrammar::catalog::{Catalog, ClassId};
 use gazegrammar::drivers::sim::{
-    ArmCommand, FaultLine, GloveCommand, HandContents, SimArm, SimArmConfig, SimGlove,
-    SimGloveConfig,
+    ArmCommand, FaultLine, HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig,
 };
 use gazegrammar::engine::{
-    Aabb, Arm, ArmFault, Engine, EngineConfig, Event, EventKind, Glove, GloveFault, Input, KeepOut,
-    SafetyLimits,
+    Aabb, Arm, ArmFault, Engine, EngineConfig, Event, EventKind, Glove, GloveCommand, GloveFault,
+    Input, KeepOut, SafetyLimits,
 };
 use gazegrammar::grammar::{SourceFile, parse};
 use gazegrammar::machine::{Machine, StateId, compile};

@@ -12,7 +12,7 @@ use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
 use super::fault::FaultLine;
-use crate::engine::{Glove, GloveError, GloveFault, GloveStatus};
+use crate::engine::{Glove, GloveCommand, GloveError, GloveFault, GloveStatus};
 use crate::perception::grasp::{GloveReading, GraspState};
 
 /// The rate of the glove's sensor samples, Hz: samples are taken at `k / SAMPLE_RATE_HZ` s.
@@ -53,23 +53,6 @@ impl Default for SimGloveConfig {
             seed: 1,
         }
     }
-}
-
-/// A command the simulated glove accepted, with the time it was given.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum GloveCommand {
-    /// `close` with a force level.
-    Close {
-        /// When.
-        time_s: f64,
-        /// Force level 0..=1.
-        force: f64,
-    },
-    /// `open`.
-    Open {
-        /// When.
-        time_s: f64,
-    },
 }
 
 /// A handle on what is between the simulated glove's fingers, for the simulated world: the

@@ -9,4 +9,4 @@ pub mod profile;
 
 pub use arm::{ArmCommand, SimArm, SimArmConfig};
 pub use fault::FaultLine;
-pub use glove::{GloveCommand, HandContents, SimGlove, SimGloveConfig};
+pub use glove::{HandContents, SimGlove, SimGloveConfig};
