@@ -443,4 +443,53 @@ fn a_plan_that_finishes_within_one_tick_reports_every_step() {
         })
         .collect();
     assert_eq!(finished, [0, 1]);
+    // As the narration and the ROS topics word them.
+    let machine = world.engine.machine();
+    let words: Vec<String> = release
+        .iter()
+        .filter(|k| matches!(k, EventKind::StepStarted { .. }))
+        .map(|k| k.display(machine).to_string())
+        .collect();
+    assert_eq!(
+        words,
+        [
+            "step 1: release: glove.open",
+            "step 2: release: wait 0.00 s"
+        ]
+    );
+}
+
+#[test]
+fn events_are_worded_with_the_names_of_their_states_transitions_and_classes() {
+    let mut world = World::paper();
+    world.tick();
+    world.intent_at(1);
+    world.settle(20.0);
+    world.intent_at(3); // the table: the cup is put down
+    world.settle(20.0);
+    world.handle(Input::EmergencyStop { time_s: world.now });
+    world.intent_at(1);
+    let machine = world.engine.machine();
+    let words: Vec<String> = world
+        .events
+        .iter()
+        .map(|e| e.display(machine).to_string())
+        .collect();
+    let all = words.join("\n");
+    assert!(
+        all.contains("transition idle (001) -> vessel (111) do reach(gaze), grasp"),
+        "{all}"
+    );
+    assert!(all.contains("dwell on cup #1: 100%"), "{all}");
+    assert!(all.contains("step 1: reach: arm.move_linear to ("), "{all}");
+    assert!(all.contains("plan done, now vessel (111)"), "{all}");
+    assert!(
+        all.contains("intent ignored: halted by the emergency stop until a reset"),
+        "{all}"
+    );
+    for text in &words {
+        for debug in ["Id(", "{", "}", "Some(", "::"] {
+            assert!(!text.contains(debug), "debug text in `{text}`");
+        }
+    }
 }

@@ -98,7 +98,9 @@ fn a_grammar_that_never_pours_reports_the_pour_it_would_not_do() {
         .unwrap();
     let text = String::from_utf8(human.stdout).unwrap();
     assert!(
-        text.contains("TransitionChosen: transition vessel -> vessel do reach, pour"),
+        text.contains(
+            "TransitionChosen: transition vessel (111) -> vessel (111) do reach(gaze), pour"
+        ),
         "{text}"
     );
 }

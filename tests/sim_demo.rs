@@ -53,6 +53,26 @@ fn demo_tasks_succeed_with_default_seed() {
 }
 
 #[test]
+fn the_narration_names_states_transitions_and_steps_without_debug_text() {
+    let (lines, _, _) = run(1, Noise::default());
+    let all = lines.join("\n");
+    for words in [
+        "state idle (001)",
+        "transition idle (001) -> vessel (111) do reach(gaze), grasp (line ",
+        "  step 1: reach: arm.move_linear to (",
+        "plan done, now vessel (111)",
+        "intent at cup #",
+    ] {
+        assert!(all.contains(words), "`{words}` missing from:\n{all}");
+    }
+    for line in &lines {
+        for debug in ["Id(", "{", "}", "Some(", "::"] {
+            assert!(!line.contains(debug), "debug text in `{line}`");
+        }
+    }
+}
+
+#[test]
 fn same_seed_same_narration() {
     let (a, _, _) = run(3, Noise::default());
     let (b, _, _) = run(3, Noise::default());

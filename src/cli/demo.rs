@@ -99,7 +99,10 @@ pub fn run(args: &DemoArgs) -> ExitCode {
             eprintln!("error: {e}");
             return ExitCode::from(2);
         }
-        settings.push(("depth_images", format!("{mode:?}")));
+        settings.push((
+            "depth_images",
+            format!("decimation {}, {} Hz", mode.decimation, mode.rate_hz),
+        ));
     }
     let recorder = match super::record::create(
         &args.record,

@@ -98,10 +98,16 @@ pub fn run(args: &Ros2Args) -> ExitCode {
         }
     };
     eprintln!(
-        "ros2: node {} on DDS domain {}, networks {:?}",
+        "ros2: node {} on DDS domain {}, networks {}",
         node.name(),
         config.dds.domain_id,
-        config.dds.networks
+        config
+            .dds
+            .networks
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     let idle = args.exit_after_idle.map(Duration::from_secs_f64);
     let mut last_message: Option<Instant> = None;

@@ -106,10 +106,10 @@ pub enum ArmError {
     #[error("refused by the safety layer: {0}")]
     Refused(#[from] SafetyViolation),
     /// The target or the path to it cannot be reached.
-    #[error("unreachable: {0:?}")]
+    #[error("unreachable: {0}")]
     Unreachable(Unreachable),
     /// The arm is faulted and refuses motion until the fault is cleared.
-    #[error("arm is faulted: {0:?}")]
+    #[error("arm is faulted: {0}")]
     Faulted(ArmFault),
     /// A motion is running; stop it first.
     #[error("arm is busy with a motion")]

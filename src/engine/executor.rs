@@ -18,10 +18,10 @@ pub enum StepFailure {
     #[error("glove: {0}")]
     Glove(#[from] GloveError),
     /// The arm reported a fault.
-    #[error("arm fault: {0:?}")]
+    #[error("arm fault: {0}")]
     ArmFault(ArmFault),
     /// The glove reported a fault.
-    #[error("glove fault: {0:?}")]
+    #[error("glove fault: {0}")]
     GloveFault(GloveFault),
     /// The step ran longer than its nominal time plus the margin.
     #[error("the step did not finish within {limit_s:.3} s")]

@@ -32,7 +32,7 @@ pub enum GloveError {
     #[error("force level {0} is not in 0..=1")]
     InvalidForce(f64),
     /// The glove is faulted.
-    #[error("glove is faulted: {0:?}")]
+    #[error("glove is faulted: {0}")]
     Faulted(GloveFault),
     /// The driver cannot talk to the glove.
     #[error("connection to the glove: {0}")]

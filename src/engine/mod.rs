@@ -58,6 +58,7 @@
 pub mod arm;
 pub mod config;
 pub mod event;
+pub mod event_text;
 pub mod executor;
 pub mod glove;
 pub mod input;

@@ -33,7 +33,7 @@ pub enum EngineError {
     #[error("the machine has no initial state")]
     NoInitialState,
     /// The grammar calls an action the catalogue lacks.
-    #[error("{span:?}: no action `{action}` in the catalogue")]
+    #[error("{span}: no action `{action}` in the catalogue")]
     UnknownAction {
         /// The action.
         action: String,
@@ -41,7 +41,7 @@ pub enum EngineError {
         span: Span,
     },
     /// A transition not triggered by an intent would move the arm.
-    #[error("{span:?}: a transition that moves the arm must be triggered by an intent")]
+    #[error("{span}: a transition that moves the arm must be triggered by an intent")]
     MovesWithoutIntent {
         /// The transition.
         span: Span,

@@ -23,3 +23,13 @@ pub enum GraspState {
     /// Closed on nothing (a grasp failure or a lost object).
     ClosedEmpty,
 }
+
+impl std::fmt::Display for GraspState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            GraspState::Open => "open",
+            GraspState::ClosedHolding => "closed, holding",
+            GraspState::ClosedEmpty => "closed, empty",
+        })
+    }
+}

@@ -26,7 +26,7 @@ use crate::machine::{Acceptance, LoadError, Verified};
 use crate::ros2msg::builtin_interfaces::to_nanos;
 use crate::ros2msg::convert::ConvertError;
 use crate::ros2msg::convert::engine::{
-    action_command, arm_status, describe, glove_status, kind_name, tool_pose,
+    action_command, arm_status, glove_status, kind_name, tool_pose,
 };
 use crate::ros2msg::gazegrammar_msgs as gg;
 use crate::ros2msg::{CdrError, decode};
@@ -341,19 +341,20 @@ pub fn replay_with<R: Read>(
     Ok(report)
 }
 
-/// A command as compared: the primitive, its target and limits, exactly.
+/// A command as compared: the primitive, its target and limits, exactly (`f64`'s `Display`
+/// writes the shortest text that reads back to the same number).
 fn command_text(m: &gg::ActionCommand) -> String {
     let (p, q) = (m.target.position, m.target.orientation);
     let target = format!(
-        "to [{:?}, {:?}, {:?}] q [{:?}, {:?}, {:?}, {:?}], speed {:?}, acceleration {:?}",
+        "to [{}, {}, {}] q [{}, {}, {}, {}], speed {}, acceleration {}",
         p.x, p.y, p.z, q.x, q.y, q.z, q.w, m.speed, m.acceleration
     );
     let what = match m.primitive {
         gg::ActionCommand::PRIMITIVE_MOVE_LINEAR => format!("move_linear {target}"),
         gg::ActionCommand::PRIMITIVE_ROTATE_TOOL => format!("rotate_tool {target}"),
-        gg::ActionCommand::PRIMITIVE_GLOVE_CLOSE => format!("glove_close force {:?}", m.force),
+        gg::ActionCommand::PRIMITIVE_GLOVE_CLOSE => format!("glove_close force {}", m.force),
         gg::ActionCommand::PRIMITIVE_GLOVE_OPEN => "glove_open".to_string(),
-        gg::ActionCommand::PRIMITIVE_WAIT => format!("wait {:?} s", m.duration_s),
+        gg::ActionCommand::PRIMITIVE_WAIT => format!("wait {} s", m.duration_s),
         other => format!("primitive {other}"),
     };
     format!("step {} of {}: {what}", m.step_index, m.action)
@@ -401,14 +402,14 @@ impl Running {
         if setup.arm.initial_joints.is_none() {
             twin.park(&start).map_err(|e| SetupError::Invalid {
                 field: "arm.initial_tool",
-                reason: format!("the UR10 twin cannot start there: {e:?}"),
+                reason: format!("the UR10 twin cannot start there: {e}"),
             })?;
         }
         let devices = if report.what_if {
             report.arm = "the UR10 twin from the recorded initial pose (a what-if)".to_string();
             ReplayedArm::Twin(twin)
         } else {
-            report.arm = format!("as recorded ({:?})", setup.arm.kind).to_lowercase();
+            report.arm = format!("as recorded ({})", setup.arm.kind.name());
             ReplayedArm::Recorded(ReplayArm::new(arm.clone(), twin, start))
         };
         let what_if = report.what_if.then(|| replayed.clone());
@@ -565,7 +566,7 @@ impl Running {
                 Decision {
                     time_s: e.time_s,
                     kind: kind_name(&e.kind).to_string(),
-                    text: describe(&e.kind, machine),
+                    text: e.display(machine).to_string(),
                     state: String::new(),
                 },
             ));

@@ -263,9 +263,9 @@ impl<R: Recorder> Bridge<R> {
             parts.arm,
             parts.glove,
         )
-        .map_err(|e| format!("engine: {e:?}"))?;
+        .map_err(|e| format!("engine: {e}"))?;
         let labels =
-            LabelMap::from_objects(&engine.catalog().objects).map_err(|e| format!("{e:?}"))?;
+            LabelMap::from_objects(&engine.catalog().objects).map_err(|e| e.to_string())?;
         let observer = Observer::new(&self.config.gaze, labels).map_err(|e| e.to_string())?;
         let window: DepthWindow = self.config.depth.window().map_err(|e| e.to_string())?;
         Ok(Session::new(
@@ -381,7 +381,14 @@ impl<R: Recorder> Bridge<R> {
     pub fn on_gaze(&mut self, message: &gg::GazeSample, out: &mut Vec<Output>) {
         let sample = GazeSample::from(message);
         if !sample.is_well_formed() {
-            return self.notice("InputRefused", format!("gaze sample: {sample:?}"), out);
+            return self.notice(
+                "InputRefused",
+                format!(
+                    "gaze sample at {} s, pixel ({}, {}), confidence {}: not finite or out of range",
+                    sample.time_s, sample.pixel.x_px, sample.pixel.y_px, sample.confidence
+                ),
+                out,
+            );
         }
         if self.session.is_none() {
             return;
@@ -613,9 +620,9 @@ impl<R: Recorder> Bridge<R> {
             SimArm::new(SimArmConfig::default()),
             SimGlove::new(SimGloveConfig::default()),
         )
-        .map_err(|e| format!("engine: {e:?}"))
+        .map_err(|e| format!("engine: {e}"))
         .and_then(|_| {
-            LabelMap::from_objects(&verified.catalog().objects).map_err(|e| format!("{e:?}"))
+            LabelMap::from_objects(&verified.catalog().objects).map_err(|e| e.to_string())
         });
         let Some(rig) = self.rig else {
             return Err("no gaze rig".to_string());

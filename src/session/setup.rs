@@ -559,7 +559,7 @@ impl std::fmt::Display for Setup {
         writeln!(f, "source {}, version {}", self.source, self.version)?;
         writeln!(
             f,
-            "camera {}×{} fx {:.1} fy {:.1}, distortion {}, method {:?}",
+            "camera {}×{} fx {:.1} fy {:.1}, distortion {}, method {}",
             c.width,
             c.height,
             c.fx,
@@ -573,13 +573,45 @@ impl std::fmt::Display for Setup {
         )?;
         writeln!(
             f,
-            "arm {}, glove {}; workspace {:?}..{:?} m, {} keep-outs, ≤ {} m/s",
-            format!("{:?}", self.arm.kind).to_lowercase(),
-            format!("{:?}", self.glove).to_lowercase(),
-            w.min_m,
-            w.max_m,
+            "arm {}, glove {}; workspace {}..{} m, {} keep-outs, ≤ {} m/s",
+            self.arm.kind.name(),
+            self.glove.name(),
+            Triple(w.min_m),
+            Triple(w.max_m),
             e.keep_outs.len(),
             e.max_speed_m_s
         )
+    }
+}
+
+/// Three numbers as `[x, y, z]`.
+struct Triple([f64; 3]);
+
+impl std::fmt::Display for Triple {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let [x, y, z] = self.0;
+        write!(f, "[{x}, {y}, {z}]")
+    }
+}
+
+impl ArmKind {
+    /// As written in the document: `sim`, `ur10` or `topics`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ArmKind::Sim => "sim",
+            ArmKind::Ur10 => "ur10",
+            ArmKind::Topics => "topics",
+        }
+    }
+}
+
+impl GloveKind {
+    /// As written in the document: `sim`, `topics` or `wire`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            GloveKind::Sim => "sim",
+            GloveKind::Topics => "topics",
+            GloveKind::Wire => "wire",
+        }
     }
 }

@@ -1,8 +1,9 @@
-//! Engine events in words, for the demo: the state with its paper code, dwell progress, the
-//! intent, the chosen transition and its plan, each primitive, the result.
+//! The demo's narration: the engine events worth a line, in the words of their `Display`
+//! (the state with its paper code, dwell progress, the intent, the chosen transition and its
+//! plan, each primitive), on the session clock.
 
-use crate::catalog::Catalog;
-use crate::engine::{Event, EventKind, IgnoreReason, Primitive};
+use crate::engine::event_text::StateName;
+use crate::engine::{Event, EventKind, IgnoreReason};
 use crate::machine::{Machine, StateId};
 
 /// One line of narration at a time on the session clock.
@@ -22,29 +23,23 @@ impl std::fmt::Display for Line {
 
 /// A state as `name (code)`.
 pub fn state(machine: &Machine, id: StateId) -> String {
-    let name = machine.states.get(id.0).map_or("?", |s| s.name.as_str());
-    format!("{name} ({})", machine.state_code(id))
+    StateName(machine, id).to_string()
 }
 
-/// Renders engine events; dwell progress is reported in quarter steps.
+/// Picks the events worth a line and words them with [`Event::display`]; dwell progress is
+/// reported in quarter steps, its last as the intent.
 #[derive(Clone, Debug, Default)]
 pub struct Narrator {
     last_quarter: u32,
 }
 
 impl Narrator {
-    /// The line for an event, if it is worth one.
-    pub fn line(&mut self, event: &Event, machine: &Machine, catalog: &Catalog) -> Option<Line> {
-        let class = |c| {
-            catalog
-                .objects
-                .class(c)
-                .map_or("?".to_string(), |k| k.name.clone())
-        };
+    /// The line for an event of `machine`, if it is worth one.
+    pub fn line(&mut self, event: &Event, machine: &Machine) -> Option<Line> {
         let text = match &event.kind {
             EventKind::Dwell {
                 track_id,
-                class: c,
+                class,
                 progress,
             } => {
                 let quarter = (progress * 4.0).floor() as u32;
@@ -53,98 +48,29 @@ impl Narrator {
                     return None;
                 }
                 self.last_quarter = quarter;
-                if quarter >= 4 {
-                    format!("intent at {} #{track_id}", class(*c))
+                if quarter < 4 {
+                    event.display(machine).to_string()
                 } else {
-                    format!(
-                        "dwell on {} #{track_id}: {:.0}%",
-                        class(*c),
-                        progress * 100.0
-                    )
+                    let name = machine.classes.get(class.0).map_or("?", |c| &c.name);
+                    format!("intent at {name} #{track_id}")
                 }
             }
-            EventKind::TransitionChosen {
-                transition,
-                from,
-                to,
-                span,
-            } => {
+            EventKind::TransitionChosen { transition, .. } => {
                 self.last_quarter = 0;
-                let t = machine.transitions.get(transition.0);
-                let plan: Vec<String> = t.map_or(Vec::new(), |t| {
-                    t.actions
-                        .iter()
-                        .map(|a| a.span.text().to_string())
-                        .collect()
-                });
-                let (line, _) = span.start_line_col();
-                format!(
-                    "transition (line {line}) {} -> {}, plan: {}",
-                    state(machine, *from),
-                    state(machine, *to),
-                    plan.join(", ")
-                )
+                let line = machine.transitions.get(transition.0);
+                let line = line.map_or(0, |t| t.span.start_line_col().0);
+                format!("{} (line {line})", event.display(machine))
             }
-            EventKind::PlanStarted { steps, .. } => format!("plan started, {steps} steps"),
-            EventKind::StepStarted {
-                index,
-                action,
-                primitive,
-            } => {
-                format!(
-                    "  step {}: {action}: {}",
-                    index + 1,
-                    primitive_text(primitive)
-                )
-            }
-            EventKind::StepFinished { .. } => return None,
-            EventKind::PlanFinished { state: s, .. } => {
-                format!("plan done, now {}", state(machine, *s))
-            }
-            EventKind::Entered { state: s } => format!("state {}", state(machine, *s)),
-            EventKind::IntentIgnored { reason } => match reason {
-                IgnoreReason::Busy => return None,
-                other => format!("intent ignored: {other:?}"),
-            },
-            EventKind::Fault { reason } => format!("fault: {reason:?}"),
-            EventKind::Recovery { transition, .. } => {
-                let t = machine.transitions.get(transition.0);
-                format!(
-                    "recovery transition to {}",
-                    t.map_or("?".to_string(), |t| state(machine, t.to))
-                )
-            }
-            EventKind::StateReconciled { from, to, observed } => {
-                format!(
-                    "state set from {} to {} (glove reads {observed:?})",
-                    state(machine, *from),
-                    state(machine, *to)
-                )
-            }
-            EventKind::Halted => "halted".to_string(),
-            EventKind::Reset => "reset".to_string(),
+            EventKind::StepStarted { .. } => format!("  {}", event.display(machine)),
+            EventKind::StepFinished { .. }
+            | EventKind::IntentIgnored {
+                reason: IgnoreReason::Busy,
+            } => return None,
+            _ => event.display(machine).to_string(),
         };
         Some(Line {
             time_s: event.time_s,
             text,
         })
-    }
-}
-
-fn primitive_text(p: &Primitive) -> String {
-    match p {
-        Primitive::MoveLinear { target, limits } => {
-            let c = target.position.coords;
-            format!(
-                "arm.move_linear to ({:.3}, {:.3}, {:.3}) m at {:.2} m/s",
-                c.x, c.y, c.z, limits.speed_m_s
-            )
-        }
-        Primitive::RotateTool { rotation, .. } => {
-            format!("arm.rotate_tool by {:.3} rad", rotation.angle_rad)
-        }
-        Primitive::GloveClose { force } => format!("glove.close force {force:.2}"),
-        Primitive::GloveOpen => "glove.open".to_string(),
-        Primitive::Wait { duration_s } => format!("wait {duration_s:.2} s"),
     }
 }

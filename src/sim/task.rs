@@ -153,6 +153,17 @@ pub enum Part {
     Right(f64),
 }
 
+impl Part {
+    /// `left`, `middle` or `right`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Part::Left => "left",
+            Part::Middle => "middle",
+            Part::Right(_) => "right",
+        }
+    }
+}
+
 /// Where across the right part the user's eyes go while the dwell does not progress, as
 /// fractions of the radius from the middle: one spot per [`SPOT_S`].
 const RIGHT_SPOTS: [f64; 5] = [0.7, 0.5, 0.6, 0.85, 0.45];
@@ -373,10 +384,10 @@ impl World {
             out(Line {
                 time_s: self.now_s(),
                 text: format!(
-                    "user: glances at the {:?} part of the {}",
-                    part, self.scene.things[index].label
-                )
-                .to_lowercase(),
+                    "user: glances at the {} part of the {}",
+                    part.name(),
+                    self.scene.things[index].label
+                ),
             });
             let d = self.reaction_s();
             self.lean_for(&view, out);
@@ -410,24 +421,24 @@ impl World {
             spots.get(k % spots.len().max(1)).copied().unwrap_or(aim)
         };
         let mut refused = None;
-        let mut note = |events: &[crate::engine::Event]| {
+        let mut note = |w: &World, events: &[crate::engine::Event]| {
             events.iter().any(|e| match &e.kind {
                 EventKind::TransitionChosen { .. } => true,
                 EventKind::IntentIgnored { reason } if !matches!(reason, IgnoreReason::Busy) => {
-                    refused = Some(format!("{reason:?}"));
+                    refused = Some(reason.display(w.machine()).to_string());
                     false
                 }
                 _ => false,
             })
         };
-        let mut chosen = self.run_until(DWELL_LIMIT_S, eyes, |_, events| note(events), out)?;
+        let mut chosen = self.run_until(DWELL_LIMIT_S, eyes, |w, events| note(w, events), out)?;
         if !chosen {
             // Giving up: the user looks away at the bare table, where a late intent may
             // still be taken.
             let away = rest_point();
             self.aim_head(&away, rig::camera().intrinsics().ppx);
             let d = self.reaction_s();
-            chosen = self.run_until(d, |_| away, |_, events| note(events), out)?;
+            chosen = self.run_until(d, |_| away, |w, events| note(w, events), out)?;
         }
         Ok(match (chosen, refused) {
             (true, _) => None,

@@ -335,10 +335,7 @@ impl World {
         self.session.tick(t, &mut self.events)?;
         let engine = self.session.engine();
         for event in &self.events[first_event..] {
-            if let Some(line) = self
-                .narrator
-                .line(event, engine.machine(), engine.catalog())
-            {
+            if let Some(line) = self.narrator.line(event, engine.machine()) {
                 out(line);
             }
         }

@@ -80,6 +80,16 @@ impl std::str::FromStr for Method {
     }
 }
 
+impl std::fmt::Display for Method {
+    /// As written: `pinhole` or `paper-fov`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Method::Pinhole => "pinhole",
+            Method::PaperFov => "paper-fov",
+        })
+    }
+}
+
 /// Why a camera model cannot be built from the given parameters.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum CameraModelError {

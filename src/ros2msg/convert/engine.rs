@@ -6,11 +6,15 @@ use super::super::std_msgs::Header;
 use super::ConvertError;
 use super::frames;
 use super::perception::{point, quaternion};
+use serde_json::{Value, json};
+
 use crate::engine::{
-    ArmStatus, Event, EventKind, FaultReason, GloveStatus, Input, Pose, Primitive,
+    ArmFault, ArmStatus, DeviceFault, Event, EventKind, FaultReason, GloveFault, GloveStatus,
+    IgnoreReason, Input, Pose, Primitive, StepFailure,
 };
-use crate::machine::{Machine, StateId, Trigger};
+use crate::machine::{Machine, StateId, TransitionId, Trigger};
 use crate::perception::grasp::GloveReading;
+use crate::perception::grasp::GraspState;
 
 /// A tool pose.
 pub fn pose(p: &Pose) -> PoseMsg {
@@ -47,62 +51,202 @@ pub fn state_name(machine: &Machine, state: StateId) -> String {
         .map_or_else(|| "?".to_string(), |s| s.name.clone())
 }
 
-/// An event; `state` is the machine's state after it.
+/// An event; `state` is the machine's state after it. `text` is the event's `Display`,
+/// `detail` its fields as one JSON object (ids resolved to names, reasons and faults by a
+/// `snake_case` tag).
 pub fn engine_event(event: &Event, machine: &Machine, state: StateId) -> gg::EngineEvent {
     gg::EngineEvent {
         header: Header::at(event.time_s, frames::BASE),
         kind: kind_name(&event.kind).to_string(),
         state: state_name(machine, state),
-        text: describe(&event.kind, machine),
-        detail: format!("{:?}", event.kind),
+        text: event.display(machine).to_string(),
+        detail: detail(&event.kind, machine).to_string(),
     }
 }
 
-/// An event in a grammar author's words.
-pub fn describe(kind: &EventKind, machine: &Machine) -> String {
+/// An event's fields as JSON: names for ids, tags for reasons and faults.
+pub fn detail(kind: &EventKind, machine: &Machine) -> Value {
     let name = |s: StateId| state_name(machine, s);
+    let actions = |t: TransitionId| -> Vec<String> {
+        machine
+            .transitions
+            .get(t.0)
+            .map(|t| t.actions.iter().map(|a| a.name.clone()).collect())
+            .unwrap_or_default()
+    };
+    let line = |t: TransitionId| {
+        machine
+            .transitions
+            .get(t.0)
+            .map(|t| t.span.start_line_col().0)
+    };
     match kind {
         EventKind::Dwell {
-            track_id, progress, ..
-        } => format!("dwell on #{track_id}: {:.0}%", progress * 100.0),
+            track_id,
+            class,
+            progress,
+        } => json!({
+            "track_id": track_id,
+            "class": machine.classes.get(class.0).map(|c| c.name.as_str()),
+            "progress": progress,
+        }),
         EventKind::TransitionChosen {
             transition,
             from,
             to,
             ..
-        } => {
-            let actions: Vec<&str> = machine
-                .transitions
-                .get(transition.0)
-                .map(|t| t.actions.iter().map(|a| a.name.as_str()).collect())
-                .unwrap_or_default();
-            if actions.is_empty() {
-                format!("transition {} -> {}", name(*from), name(*to))
-            } else {
-                format!(
-                    "transition {} -> {} do {}",
-                    name(*from),
-                    name(*to),
-                    actions.join(", ")
-                )
+        } => json!({
+            "transition": transition.0, "line": line(*transition), "from": name(*from),
+            "to": name(*to), "actions": actions(*transition),
+        }),
+        EventKind::PlanStarted { transition, steps } => {
+            json!({ "transition": transition.0, "steps": steps })
+        }
+        EventKind::StepStarted {
+            index,
+            action,
+            primitive,
+        } => json!({ "index": index, "action": action, "primitive": primitive_name(primitive) }),
+        EventKind::StepFinished { index } => json!({ "index": index }),
+        EventKind::PlanFinished { transition, state } => {
+            json!({ "transition": transition.0, "state": name(*state) })
+        }
+        EventKind::Entered { state } => json!({ "state": name(*state) }),
+        EventKind::IntentIgnored { reason } => {
+            let mut v = json!({ "reason": ignore_tag(reason) });
+            if let IgnoreReason::NoTransition { state, declared } = reason {
+                v["state"] = json!(name(*state));
+                v["declared"] = json!(declared);
             }
+            if let IgnoreReason::DeviceFault(fault) = reason {
+                v["fault"] = json!(device_fault_name(fault));
+            }
+            v
         }
-        EventKind::PlanStarted { steps, .. } => format!("plan of {steps} steps"),
-        EventKind::StepStarted { index, action, .. } => format!("step {index} ({action})"),
-        EventKind::StepFinished { index } => format!("step {index} done"),
-        EventKind::PlanFinished { state, .. } => format!("plan done in {}", name(*state)),
-        EventKind::Entered { state } => format!("entered {}", name(*state)),
-        EventKind::IntentIgnored { reason } => format!("intent ignored: {reason:?}"),
-        EventKind::Fault { reason } => format!("fault: {reason:?}"),
-        EventKind::Recovery { transition, .. } => match machine.transitions.get(transition.0) {
-            Some(t) => format!("recovery to {}", name(t.to)),
-            None => "recovery".to_string(),
-        },
-        EventKind::StateReconciled { from, to, .. } => {
-            format!("state {} reconciled to {}", name(*from), name(*to))
+        EventKind::Fault { reason } => fault_detail(reason, machine),
+        EventKind::Recovery { transition, .. } => json!({
+            "transition": transition.0, "line": line(*transition),
+            "to": machine.transitions.get(transition.0).map(|t| name(t.to)),
+            "actions": actions(*transition),
+        }),
+        EventKind::StateReconciled { from, to, observed } => json!({
+            "from": name(*from), "to": name(*to), "observed": grasp_name(*observed),
+        }),
+        EventKind::Halted | EventKind::Reset => json!({}),
+    }
+}
+
+fn fault_detail(reason: &FaultReason, machine: &Machine) -> Value {
+    let name = |s: StateId| state_name(machine, s);
+    match reason {
+        FaultReason::Step {
+            transition,
+            index,
+            failure,
+        } => {
+            let mut v = json!({
+                "reason": "step", "transition": transition.0, "index": index,
+                "failure": failure_tag(failure),
+            });
+            match failure {
+                StepFailure::ArmFault(f) => v["fault"] = json!(arm_fault_name(*f)),
+                StepFailure::GloveFault(f) => v["fault"] = json!(glove_fault_name(*f)),
+                _ => {}
+            }
+            v
         }
-        EventKind::Halted => "halted".to_string(),
-        EventKind::Reset => "reset".to_string(),
+        FaultReason::Arm(f) => json!({ "reason": "arm", "fault": arm_fault_name(*f) }),
+        FaultReason::ArmDriver(_) => json!({ "reason": "arm_driver" }),
+        FaultReason::GloveContradicts { state, observed } => json!({
+            "reason": "glove_contradicts", "state": name(*state), "observed": grasp_name(*observed),
+        }),
+        FaultReason::NoMatchingState(observed) => {
+            json!({ "reason": "no_matching_state", "observed": grasp_name(*observed) })
+        }
+        FaultReason::AutomaticLoop(state) => {
+            json!({ "reason": "automatic_loop", "state": name(*state) })
+        }
+        FaultReason::External(text) => json!({ "reason": "external", "external": text }),
+    }
+}
+
+fn ignore_tag(reason: &IgnoreReason) -> &'static str {
+    match reason {
+        IgnoreReason::Busy => "busy",
+        IgnoreReason::Halted => "halted",
+        IgnoreReason::NoObject => "no_object",
+        IgnoreReason::NoTransition { .. } => "no_transition",
+        IgnoreReason::TargetMissing(_) => "target_missing",
+        IgnoreReason::InvalidPlan(_) => "invalid_plan",
+        IgnoreReason::Unsafe(_) => "unsafe",
+        IgnoreReason::Unreachable(_) => "unreachable",
+        IgnoreReason::DeviceFault(_) => "device_fault",
+    }
+}
+
+fn failure_tag(failure: &StepFailure) -> &'static str {
+    match failure {
+        StepFailure::Arm(_) => "arm",
+        StepFailure::Glove(_) => "glove",
+        StepFailure::ArmFault(_) => "arm_fault",
+        StepFailure::GloveFault(_) => "glove_fault",
+        StepFailure::Timeout { .. } => "timeout",
+    }
+}
+
+fn primitive_name(p: &Primitive) -> &'static str {
+    match p {
+        Primitive::MoveLinear { .. } => "arm.move_linear",
+        Primitive::RotateTool { .. } => "arm.rotate_tool",
+        Primitive::GloveClose { .. } => "glove.close",
+        Primitive::GloveOpen => "glove.open",
+        Primitive::Wait { .. } => "wait",
+    }
+}
+
+fn grasp_name(g: GraspState) -> &'static str {
+    match g {
+        GraspState::Open => "open",
+        GraspState::ClosedHolding => "closed_holding",
+        GraspState::ClosedEmpty => "closed_empty",
+    }
+}
+
+fn device_fault_name(fault: &DeviceFault) -> &'static str {
+    match fault {
+        DeviceFault::Arm(f) => arm_fault_name(*f),
+        DeviceFault::Glove(f) => glove_fault_name(*f),
+    }
+}
+
+/// Every arm fault with a name of its own on the wire (any other name is `Controller`).
+const ARM_FAULTS: [ArmFault; 6] = [
+    ArmFault::ProtectiveStop,
+    ArmFault::EmergencyStop,
+    ArmFault::JointLimit,
+    ArmFault::JointSpeedLimit,
+    ArmFault::Singularity,
+    ArmFault::ConnectionLost,
+];
+
+/// An arm fault's name in `RobotState.arm_fault` and in an event's detail.
+pub fn arm_fault_name(fault: ArmFault) -> &'static str {
+    match fault {
+        ArmFault::ProtectiveStop => "ProtectiveStop",
+        ArmFault::EmergencyStop => "EmergencyStop",
+        ArmFault::JointLimit => "JointLimit",
+        ArmFault::JointSpeedLimit => "JointSpeedLimit",
+        ArmFault::Singularity => "Singularity",
+        ArmFault::ConnectionLost => "ConnectionLost",
+        ArmFault::Controller => "Controller",
+    }
+}
+
+/// A glove fault's name in `RobotState.glove_fault` and in an event's detail.
+pub fn glove_fault_name(fault: GloveFault) -> &'static str {
+    match fault {
+        GloveFault::Actuator => "Actuator",
+        GloveFault::ConnectionLost => "ConnectionLost",
     }
 }
 
@@ -188,7 +332,7 @@ pub fn action_result(event: &Event) -> Option<gg::ActionResult> {
         EventKind::StepFinished { index } => (*index, None),
         EventKind::Fault {
             reason: FaultReason::Step { index, failure, .. },
-        } => (*index, Some(format!("{failure:?}"))),
+        } => (*index, Some(failure.to_string())),
         _ => return None,
     };
     Some(gg::ActionResult {
@@ -222,12 +366,12 @@ pub fn robot_state(
     let (arm_status, arm_fault) = match devices.arm {
         ArmStatus::Steady => (gg::RobotState::ARM_STEADY, String::new()),
         ArmStatus::Moving => (gg::RobotState::ARM_MOVING, String::new()),
-        ArmStatus::Fault(f) => (gg::RobotState::ARM_FAULT, format!("{f:?}")),
+        ArmStatus::Fault(f) => (gg::RobotState::ARM_FAULT, arm_fault_name(f).to_string()),
     };
     let (glove_status, glove_fault) = match devices.glove {
         GloveStatus::Still => (gg::RobotState::GLOVE_STILL, String::new()),
         GloveStatus::Moving => (gg::RobotState::GLOVE_MOVING, String::new()),
-        GloveStatus::Fault(f) => (gg::RobotState::GLOVE_FAULT, format!("{f:?}")),
+        GloveStatus::Fault(f) => (gg::RobotState::GLOVE_FAULT, glove_fault_name(f).to_string()),
     };
     gg::RobotState {
         header: Header::at(time_s, frames::BASE),
@@ -246,22 +390,14 @@ pub fn robot_state(
 /// The arm's status in a robot state (a fault by its name, e.g. `ProtectiveStop`; an unknown
 /// name is a controller fault).
 pub fn arm_status(m: &gg::RobotState) -> Result<ArmStatus, ConvertError> {
-    use crate::engine::ArmFault::*;
     match m.arm_status {
         gg::RobotState::ARM_STEADY => Ok(ArmStatus::Steady),
         gg::RobotState::ARM_MOVING => Ok(ArmStatus::Moving),
         gg::RobotState::ARM_FAULT => Ok(ArmStatus::Fault(
-            [
-                ProtectiveStop,
-                EmergencyStop,
-                JointLimit,
-                JointSpeedLimit,
-                Singularity,
-                ConnectionLost,
-            ]
-            .into_iter()
-            .find(|f| m.arm_fault == format!("{f:?}"))
-            .unwrap_or(Controller),
+            ARM_FAULTS
+                .into_iter()
+                .find(|f| m.arm_fault == arm_fault_name(*f))
+                .unwrap_or(ArmFault::Controller),
         )),
         value => Err(ConvertError::UnknownValue {
             field: "RobotState.arm_status",
@@ -287,12 +423,11 @@ pub fn tool_pose(m: &PoseMsg, field: &'static str) -> Result<Pose, ConvertError>
 
 /// The glove's status in a robot state (a fault by its name: `Actuator`, `ConnectionLost`).
 pub fn glove_status(m: &gg::RobotState) -> Result<GloveStatus, ConvertError> {
-    use crate::engine::GloveFault;
     match m.glove_status {
         gg::RobotState::GLOVE_STILL => Ok(GloveStatus::Still),
         gg::RobotState::GLOVE_MOVING => Ok(GloveStatus::Moving),
         gg::RobotState::GLOVE_FAULT => Ok(GloveStatus::Fault(
-            if m.glove_fault == format!("{:?}", GloveFault::Actuator) {
+            if m.glove_fault == glove_fault_name(GloveFault::Actuator) {
                 GloveFault::Actuator
             } else {
                 GloveFault::ConnectionLost
