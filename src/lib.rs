@@ -13,6 +13,10 @@
 //! 5. [`engine`] — run a machine on observations; executors; the safety layer.
 //! 6. [`drivers`] — arm and glove implementations.
 
+/// The `nalgebra` this crate's public types use (points, vectors, quaternions, isometries),
+/// so an embedder need not pin the same version.
+pub use nalgebra;
+
 pub mod catalog;
 pub mod drivers;
 pub mod engine;

@@ -73,11 +73,15 @@ fn stale_poses_gaps_and_bad_quaternions_are_errors() {
         })
     ));
     assert!(track.at(1.325).is_ok());
-    // Out of order, non-finite, non-unit.
+    // Older than the newest, non-finite, non-unit.
     assert!(matches!(
-        track.push(sample(1.32, 0.0, 0.0)),
+        track.push(sample(1.315, 0.0, 0.0)),
         Err(PoseError::OutOfOrder { .. })
     ));
+    // Stamped like the newest: it replaces it.
+    track.push(sample(1.32, 0.5, 0.0)).unwrap();
+    assert_eq!(track.at(1.32).unwrap(), track.at(1.33).unwrap());
+    assert_eq!(track.at(1.32).unwrap().translation().x, 0.5);
     assert!(matches!(
         track.push(sample(f64::NAN, 0.0, 0.0)),
         Err(PoseError::NotFinite { .. })

@@ -508,3 +508,37 @@ fn the_node_refuses_a_grammar_that_fails_the_check_as_check_does() {
     assert_eq!(refused.status, 1, "{}", refused.stderr);
     assert_refused_as_check(&case, &refused);
 }
+
+#[test]
+fn a_detector_label_in_no_class_is_said_once() {
+    use gazegrammar::perception::detections::{Detection, DetectionFrame};
+    use gazegrammar::perception::scene::PixelBox;
+    use gazegrammar::ros2msg::vision_msgs::Detection2DArray;
+    let mut b = bridge();
+    let mut out = Vec::new();
+    b.on_camera_info(camera_info(), &mut out);
+    let frame = |t: f64| {
+        let box_ = PixelBox::new(100.0, 100.0, 200.0, 200.0).unwrap();
+        let detection = |label: &str| Detection {
+            bbox: box_,
+            label: label.to_string(),
+            confidence: 0.9,
+        };
+        Detection2DArray::from(&DetectionFrame {
+            time_s: t,
+            detections: vec![detection("cup"), detection("teapot")],
+        })
+    };
+    out.clear();
+    b.on_detections(&frame(1.0), &mut out);
+    b.on_detections(&frame(1.1), &mut out);
+    let said: Vec<String> = events(&out)
+        .into_iter()
+        .filter(|e| e.kind == "UnknownLabel")
+        .map(|e| e.text)
+        .collect();
+    assert_eq!(said.len(), 1, "{said:?}");
+    assert!(said[0].contains("`teapot`"), "{said:?}");
+    let dropped = b.session().unwrap().dropped();
+    assert_eq!(dropped.unknown_labels, 2);
+}

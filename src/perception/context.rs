@@ -4,8 +4,10 @@
 //! its own timestamps; a gaze sample is matched to the tracked frame nearest in time, within
 //! `max_skew_s`. A box counts as gazed when the gaze lies in it or within `margin_px` of it
 //! (gaze noise); a box that contains the gaze beats one whose margin only does, then
-//! overlaps are resolved by the configured rule (smallest box, or nearest box centre).
+//! overlaps are resolved by the configured rule (smallest box, or nearest box centre), with
+//! a tolerance so that float rounding decides nothing (see [`OVERLAP_TOLERANCE`]).
 
+use std::cmp::Ordering;
 use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
@@ -16,6 +18,36 @@ use super::observation::Region;
 use super::regions::RegionLayout;
 use super::scene::ScenePixel;
 use super::tracking::{Track, Tracker, TrackerConfig, TrackingError};
+
+/// Two areas, or two centre distances, closer than this fraction of the larger are equal in
+/// the overlap rule (boxes of one size placed apart differ in their computed areas by float
+/// rounding only), so the next criterion decides.
+pub const OVERLAP_TOLERANCE: f64 = 1e-6;
+
+/// The order of two boxes under the gaze `p`, the gazed one first: a box containing the gaze
+/// before one whose margin only does; then by the rule (the smaller area, or the nearer
+/// centre), then by the other measure, each equal within [`OVERLAP_TOLERANCE`]; then the
+/// older track (the lower id).
+fn overlap_order(rule: OverlapRule, p: ScenePixel, a: &Track, b: &Track) -> Ordering {
+    let area = |t: &Track| t.bbox.area();
+    let distance = |t: &Track| t.bbox.centre().distance(p);
+    let (first, second): (&dyn Fn(&Track) -> f64, &dyn Fn(&Track) -> f64) = match rule {
+        OverlapRule::Smallest => (&area, &distance),
+        OverlapRule::Nearest => (&distance, &area),
+    };
+    let tolerant = |x: f64, y: f64| {
+        if (x - y).abs() <= OVERLAP_TOLERANCE * x.abs().max(y.abs()) {
+            Ordering::Equal
+        } else {
+            x.total_cmp(&y)
+        }
+    };
+    (!a.bbox.contains(p))
+        .cmp(&!b.bbox.contains(p))
+        .then_with(|| tolerant(first(a), first(b)))
+        .then_with(|| tolerant(second(a), second(b)))
+        .then_with(|| a.id.cmp(&b.id))
+}
 
 /// How many tracked frames are kept for matching gaze by time.
 const FRAME_HISTORY: usize = 8;
@@ -138,7 +170,11 @@ impl Context {
     pub fn on_detections(&mut self, frame: &DetectionFrame) -> Result<Classified, TrackingError> {
         let classified = classify(frame, &self.labels, self.config.min_detection_confidence);
         let tracks = self.tracker.update(frame.time_s, &classified.detections)?;
-        let mut reused = if self.frames.len() == FRAME_HISTORY {
+        // A frame stamped like the last one replaces it.
+        let same_time = self.frames.back().is_some_and(|f| f.time_s == frame.time_s);
+        let mut reused = if same_time {
+            self.frames.pop_back().map(|f| f.tracks).unwrap_or_default()
+        } else if self.frames.len() == FRAME_HISTORY {
             self.frames
                 .pop_front()
                 .map(|f| f.tracks)
@@ -176,27 +212,11 @@ impl Context {
         }
         let tracks = self.tracks_at(time_s)?;
         let margin_px = self.config.margin_px;
-        let mut best: Option<(bool, f64, &Track)> = None;
-        for track in tracks {
-            if !track.bbox.contains_with_margin(p, margin_px) {
-                continue;
-            }
-            let only_margin = !track.bbox.contains(p);
-            let measure = match self.config.overlap {
-                OverlapRule::Smallest => track.bbox.area(),
-                OverlapRule::Nearest => track.bbox.centre().distance(p),
-            };
-            let better = match best {
-                None => true,
-                Some((best_margin, best_measure, _)) => {
-                    (only_margin, measure) < (best_margin, best_measure)
-                }
-            };
-            if better {
-                best = Some((only_margin, measure, track));
-            }
-        }
-        let (_, _, track) = best?;
+        let rule = self.config.overlap;
+        let track = tracks
+            .iter()
+            .filter(|t| t.bbox.contains_with_margin(p, margin_px))
+            .min_by(|a, b| overlap_order(rule, p, a, b))?;
         let region = self.config.regions.region_of(&track.bbox, p);
         Some(GazeHit {
             track: *track,
@@ -305,6 +325,41 @@ mod tests {
         assert_eq!(class_at(&nearest, 95.0, 50.0), Some((2, Region::Left)));
         let smallest = two(OverlapRule::Smallest);
         assert_eq!(class_at(&smallest, 95.0, 50.0), Some((1, Region::Right)));
+    }
+
+    #[test]
+    fn boxes_of_one_size_are_not_told_apart_by_rounding() {
+        let mut c = Context::new(ContextConfig::default(), labels());
+        // Both 100 × 100 px; computed, the cup's area is 9999.999999999998 px², the bowl's
+        // 10000. The gaze is nearer the bowl's centre: equal areas, the nearer centre wins.
+        c.on_detections(&frame(
+            0.0,
+            vec![
+                det("cup", 60.2, 0.0, 160.2, 100.0),
+                det("bowl", 0.1, 0.0, 100.1, 100.0),
+            ],
+        ))
+        .unwrap();
+        let (cup, bowl) = (
+            PixelBox::new(60.2, 0.0, 160.2, 100.0),
+            PixelBox::new(0.1, 0.0, 100.1, 100.0),
+        );
+        assert!(cup.unwrap().area() < bowl.unwrap().area());
+        assert_eq!(class_at(&c, 65.0, 50.0), Some((2, Region::Middle)));
+        assert_eq!(class_at(&c, 95.0, 50.0), Some((1, Region::Middle)));
+    }
+
+    #[test]
+    fn a_frame_stamped_like_the_last_is_taken_after_it() {
+        let mut c = Context::new(ContextConfig::default(), labels());
+        c.on_detections(&frame(1.0, vec![det("cup", 0.0, 0.0, 100.0, 100.0)]))
+            .unwrap();
+        c.on_detections(&frame(1.0, vec![det("cup", 20.0, 0.0, 120.0, 100.0)]))
+            .unwrap();
+        // The cup's box is the later frame's.
+        let hit = c.look(1.0, ScenePixel::new(115.0, 50.0)).unwrap();
+        assert_eq!(hit.track.bbox.x_min(), 20.0);
+        assert!(c.on_detections(&frame(0.9, vec![])).is_err());
     }
 
     #[test]

@@ -146,11 +146,29 @@ impl<'a> DepthImage<'a> {
         })
     }
 
-    /// The median of the valid depths (metres) in the window centred on the pixel nearest
-    /// to `pixel`, clipped at the image border. With an even number of valid depths the
-    /// lower middle one is taken, so the answer is always a depth that was measured (never
-    /// a mean of a foreground and a background surface).
-    pub fn depth_at(&self, pixel: Pixel, window: &DepthWindow) -> Result<f64, DepthError> {
+    /// Width, pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height, pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The raw depths, row-major (0 = no data).
+    pub fn raw(&self) -> &'a [u16] {
+        self.data
+    }
+
+    /// Metres per count.
+    pub fn unit_m(&self) -> f64 {
+        self.unit_m
+    }
+
+    /// The pixels [`DepthImage::depth_at`] reads for `pixel`: the k×k window centred on the
+    /// pixel nearest to it, clipped at the image border.
+    pub fn window_at(&self, pixel: Pixel, window: &DepthWindow) -> Result<PixelRect, DepthError> {
         let Pixel { u, v } = pixel;
         if !(u.is_finite() && v.is_finite()) {
             return Err(DepthError::PixelNotFinite { u, v });
@@ -164,9 +182,25 @@ impl<'a> DepthImage<'a> {
                 height: self.height,
             });
         }
-        let col = ((u + 0.5).floor() as usize).min(self.width as usize - 1);
-        let row = ((v + 0.5).floor() as usize).min(self.height as usize - 1);
-        let half = window.size / 2;
+        let col = ((u + 0.5).floor() as u32).min(self.width - 1);
+        let row = ((v + 0.5).floor() as u32).min(self.height - 1);
+        let half = (window.size / 2) as u32;
+        let (left, top) = (col.saturating_sub(half), row.saturating_sub(half));
+        Ok(PixelRect {
+            left,
+            top,
+            width: (col + half).min(self.width - 1) - left + 1,
+            height: (row + half).min(self.height - 1) - top + 1,
+        })
+    }
+
+    /// The median of the valid depths (metres) in the window centred on the pixel nearest
+    /// to `pixel`, clipped at the image border ([`DepthImage::window_at`]). With an even
+    /// number of valid depths the lower middle one is taken, so the answer is always a depth
+    /// that was measured (never a mean of a foreground and a background surface).
+    pub fn depth_at(&self, pixel: Pixel, window: &DepthWindow) -> Result<f64, DepthError> {
+        let Pixel { u, v } = pixel;
+        let rect = self.window_at(pixel, window)?;
         // Raw counts in range: ceil(min / unit) ..= floor(max / unit), never 0.
         let lo = ((window.min_m / self.unit_m).ceil().max(1.0)).min(u16::MAX as f64 + 1.0);
         let hi = (window.max_m / self.unit_m).floor().min(u16::MAX as f64);
@@ -174,10 +208,8 @@ impl<'a> DepthImage<'a> {
         let mut n = 0;
         if lo <= hi {
             let (lo, hi) = (lo as u16, hi as u16);
-            let stride = self.width as usize;
-            for r in row.saturating_sub(half)..=(row + half).min(self.height as usize - 1) {
-                let line = &self.data[r * stride..(r + 1) * stride];
-                for &d in &line[col.saturating_sub(half)..=(col + half).min(stride - 1)] {
+            for line in self.rows(&rect) {
+                for &d in line {
                     if (lo..=hi).contains(&d) {
                         valid[n] = d;
                         n += 1;
@@ -197,6 +229,28 @@ impl<'a> DepthImage<'a> {
         let (_, median, _) = valid[..n].select_nth_unstable((n - 1) / 2);
         Ok(*median as f64 * self.unit_m)
     }
+
+    /// The rows of `rect` (inside the image), each as its slice of raw depths.
+    pub fn rows(&self, rect: &PixelRect) -> impl Iterator<Item = &'a [u16]> + use<'a> {
+        let stride = self.width as usize;
+        let data = self.data;
+        let (left, width) = (rect.left as usize, rect.width as usize);
+        (rect.top as usize..(rect.top + rect.height) as usize)
+            .map(move |r| &data[r * stride + left..r * stride + left + width])
+    }
+}
+
+/// A rectangle of pixels in an image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelRect {
+    /// Column of its top-left pixel.
+    pub left: u32,
+    /// Row of its top-left pixel.
+    pub top: u32,
+    /// Width, pixels.
+    pub width: u32,
+    /// Height, pixels.
+    pub height: u32,
 }
 
 #[cfg(test)]

@@ -66,8 +66,8 @@ pub enum PoseError {
         /// Its norm.
         norm: f64,
     },
-    /// Samples must arrive in increasing time order.
-    #[error("pose at t = {time_s} s is not after the previous one at {previous_s} s")]
+    /// Samples must arrive in time order (see [`HeadTrack::push`]).
+    #[error("pose at t = {time_s} s is older than the previous one at {previous_s} s")]
     OutOfOrder {
         /// Its time, seconds.
         time_s: f64,
@@ -123,18 +123,22 @@ impl HeadTrack {
         }
     }
 
-    /// Adds a pose report (checked). An untracked report is kept as a gap marker.
+    /// Adds a pose report (checked). An untracked report is kept as a gap marker. Time never
+    /// goes back: an older report is refused and changes nothing; one stamped like the
+    /// newest replaces it (the newest word about that instant).
     pub fn push(&mut self, sample: PoseSample) -> Result<(), PoseError> {
         let time_s = sample.time_s;
         let q = sample.orientation;
         if !(time_s.is_finite() && sample.position_m.iter().all(|c| c.is_finite())) {
             return Err(PoseError::NotFinite { time_s });
         }
-        if let Some(&(previous_s, _)) = self.poses.back()
-            && time_s <= previous_s
-        {
-            return Err(PoseError::OutOfOrder { time_s, previous_s });
-        }
+        let replaces = match self.poses.back() {
+            Some(&(previous_s, _)) if time_s < previous_s => {
+                return Err(PoseError::OutOfOrder { time_s, previous_s });
+            }
+            Some(&(previous_s, _)) => time_s == previous_s,
+            None => false,
+        };
         let pose = if sample.tracked {
             if !q.coords.iter().all(|c| c.is_finite()) {
                 return Err(PoseError::NotFinite { time_s });
@@ -150,7 +154,9 @@ impl HeadTrack {
         } else {
             None
         };
-        if self.poses.len() == self.limits.capacity.max(2) {
+        if replaces {
+            self.poses.pop_back();
+        } else if self.poses.len() == self.limits.capacity.max(2) {
             self.poses.pop_front();
         }
         self.poses.push_back((time_s, pose));

@@ -47,8 +47,8 @@ pub enum TrackingError {
     /// The frame time is NaN or infinite.
     #[error("detection frame time {0} s is not finite")]
     TimeNotFinite(f64),
-    /// The frame is not newer than the last one.
-    #[error("detection frame at {time_s} s is not after the previous frame at {previous_s} s")]
+    /// The frame is older than the last one.
+    #[error("detection frame at {time_s} s is older than the previous frame at {previous_s} s")]
     OutOfOrder {
         /// This frame's time.
         time_s: f64,
@@ -90,7 +90,9 @@ impl Tracker {
         &self.tracks
     }
 
-    /// Associates one frame's detections with the tracks and returns the live tracks.
+    /// Associates one frame's detections with the tracks and returns the live tracks. Time
+    /// never goes back: an older frame is refused and changes nothing; a frame stamped like
+    /// the last one is associated after it (the newest word about that instant).
     ///
     /// Pairs of the same class are matched greedily by descending IoU (ties by order);
     /// unmatched detections start new tracks; unmatched tracks survive for `memory_s`.
@@ -103,7 +105,7 @@ impl Tracker {
             return Err(TrackingError::TimeNotFinite(time_s));
         }
         if let Some(previous_s) = self.last_time_s
-            && time_s <= previous_s
+            && time_s < previous_s
         {
             return Err(TrackingError::OutOfOrder { time_s, previous_s });
         }
@@ -244,11 +246,12 @@ mod tests {
     }
 
     #[test]
-    fn frames_must_move_forward_in_time() {
+    fn frames_never_go_back_in_time() {
         let mut tracker = Tracker::new(TrackerConfig::default());
         tracker.update(1.0, &[]).unwrap();
+        tracker.update(1.0, &[]).unwrap();
         assert!(matches!(
-            tracker.update(1.0, &[]),
+            tracker.update(0.9, &[]),
             Err(TrackingError::OutOfOrder { .. })
         ));
         assert!(matches!(

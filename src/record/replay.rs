@@ -475,6 +475,8 @@ impl Running {
             topics::DETECTIONS_RAW => {
                 let m: gg::Detections = decode(data).map_err(cdr)?;
                 let frame = (&m).try_into().map_err(convert)?;
+                // A refused frame, or a label no class declares, is not used, as in the
+                // recorded session (the session counts them).
                 let _ = self.session.on_detections(&frame);
             }
             topics::GAZE => {

@@ -7,6 +7,8 @@
 //! wait for a late one), then gives its 3D gaze point, then — while the [`Gate`] is open —
 //! its observation goes to the engine, then a control tick polls the devices.
 
+use std::collections::BTreeSet;
+
 use crate::catalog::Catalog;
 use crate::drivers::sim::{SimArm, SimArmConfig, SimGlove, SimGloveConfig};
 use crate::engine::{Arm, Engine, Event, EventKind, Glove, GloveStatus, Input};
@@ -95,6 +97,8 @@ pub struct Bridge<R: Recorder = NoRecorder> {
     now_s: f64,
     published: Option<(StateId, crate::engine::ArmStatus, GloveStatus)>,
     record_depth_images: bool,
+    /// Detector labels already reported as in no class (each is reported once).
+    unknown_labels: BTreeSet<String>,
 }
 
 impl<R: Recorder> Bridge<R> {
@@ -128,6 +132,7 @@ impl<R: Recorder> Bridge<R> {
             now_s: f64::NEG_INFINITY,
             published: None,
             record_depth_images: false,
+            unknown_labels: BTreeSet::new(),
         })
     }
 
@@ -349,7 +354,18 @@ impl<R: Recorder> Bridge<R> {
             return;
         };
         match session.on_detections(&frame) {
-            Ok(_) => self.gate.detections(frame.time_s),
+            Ok(classified) => {
+                self.gate.detections(frame.time_s);
+                for label in classified.unknown_labels() {
+                    if self.unknown_labels.insert(label.to_string()) {
+                        let text = format!(
+                            "detector label `{label}` is in no class of objects.yaml: its \
+                             detections are not used"
+                        );
+                        self.notice("UnknownLabel", text, out);
+                    }
+                }
+            }
             Err(e) => self.notice("InputRefused", format!("detections: {e}"), out),
         }
     }
@@ -429,17 +445,21 @@ impl<R: Recorder> Bridge<R> {
         let Some(session) = &mut self.session else {
             return;
         };
-        let point = session.gaze_point(&sample, &depth).ok();
+        let mut events = Vec::new();
+        let (point, observed) = if shut.is_open() {
+            match session.on_gaze(&sample, &depth, &mut events) {
+                Ok(gazed) => (gazed.point.ok(), Some(Ok(gazed.observation))),
+                Err(e) => (session.gaze_point(&sample, &depth).ok(), Some(Err(e))),
+            }
+        } else {
+            (session.gaze_point(&sample, &depth).ok(), None)
+        };
         if let Some(p) = &point {
             out.push(Output::GazePoint(with_frame(
                 gaze_point(sample.time_s, p),
                 &self.config.frames.base,
             )));
         }
-        let mut events = Vec::new();
-        let observed = shut
-            .is_open()
-            .then(|| session.on_gaze(&sample, &depth, &mut events));
         let ticked = session.tick(sample.time_s, &mut events);
         match observed {
             Some(Ok(o)) => {

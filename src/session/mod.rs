@@ -15,7 +15,7 @@ use crate::engine::{Arm, Engine, Event, Glove, Input, InputError};
 use crate::perception::Observation;
 use crate::perception::camera::{CameraModel, Method, Pixel};
 use crate::perception::depth::DepthWindow;
-use crate::perception::detections::{Classified, DetectionFrame};
+use crate::perception::detections::{Classified, DetectionFrame, SkipReason};
 use crate::perception::eyetracker::GazeSample;
 use crate::perception::frames::{Base, Point3};
 use crate::perception::gaze3d::{GazeError, GazeRig};
@@ -23,6 +23,33 @@ use crate::perception::grasp_classifier::GraspClassifier;
 use crate::perception::head_pose::{HeadTrack, PoseError, PoseSample};
 use crate::perception::observer::{NoDepth, Observer};
 use crate::perception::tracking::TrackingError;
+
+/// What one gaze sample gave: its observation (handed to the engine) and its 3D gaze point,
+/// or why it has none.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gazed {
+    /// The observation the engine was given.
+    pub observation: Observation,
+    /// The 3D gaze point in the base frame, or why there is none (no depth at the pixel, no
+    /// head pose, ...); without one the gazed object has no target to reach.
+    pub point: Result<Point3<Base>, GazeError>,
+}
+
+/// What a session could not use, counted since it started, for an embedder that does not
+/// look at every value the calls return.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Dropped {
+    /// Head poses refused (not finite, not a unit quaternion, older than the newest).
+    pub head_poses: u64,
+    /// Detector frames refused (time not finite, older than the last).
+    pub detection_frames: u64,
+    /// Detections whose label no class of `objects.yaml` declares.
+    pub unknown_labels: u64,
+    /// Gaze samples without a 3D gaze point.
+    pub gaze_points: u64,
+    /// Inputs the engine refused (out of time order, not finite).
+    pub inputs: u64,
+}
 
 /// One running session: perception in front of the engine.
 pub struct Session<A: Arm, G: Glove, R: Recorder = NoRecorder> {
@@ -33,7 +60,7 @@ pub struct Session<A: Arm, G: Glove, R: Recorder = NoRecorder> {
     classifier: GraspClassifier,
     engine: Engine<A, G>,
     recorder: R,
-    last_gaze_error: Option<GazeError>,
+    dropped: Dropped,
     /// The time of the last glove reading classified.
     last_glove_s: Option<f64>,
 }
@@ -58,7 +85,7 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
             classifier,
             engine,
             recorder,
-            last_gaze_error: None,
+            dropped: Dropped::default(),
             last_glove_s: None,
         }
     }
@@ -84,21 +111,36 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
         &self.recorder
     }
 
-    /// Why the last gaze sample had no 3D point, if it had none.
-    pub fn last_gaze_error(&self) -> Option<&GazeError> {
-        self.last_gaze_error.as_ref()
+    /// What the session could not use so far (each is also in the value its call returned).
+    pub fn dropped(&self) -> &Dropped {
+        &self.dropped
     }
 
-    /// A head pose from the motion capture.
+    /// A head pose from the motion capture (refused, changing nothing, when it is not finite,
+    /// not a unit quaternion or older than the newest; see [`HeadTrack::push`]).
     pub fn on_head_pose(&mut self, pose: PoseSample) -> Result<(), PoseError> {
         self.recorder.record(Record::HeadPose(&pose));
-        self.head.push(pose)
+        let pushed = self.head.push(pose);
+        self.dropped.head_poses += u64::from(pushed.is_err());
+        pushed
     }
 
-    /// A detector frame.
+    /// A detector frame: its detections by class, and those left out with why (a label no
+    /// class declares is [`Classified::unknown_labels`], and counted in [`Session::dropped`]).
     pub fn on_detections(&mut self, frame: &DetectionFrame) -> Result<Classified, TrackingError> {
         self.recorder.record(Record::Detections(frame));
-        self.observer.on_detections(frame)
+        let classified = self.observer.on_detections(frame);
+        match &classified {
+            Ok(c) => {
+                let unknown = c
+                    .skipped
+                    .iter()
+                    .filter(|s| s.reason == SkipReason::UnknownLabel);
+                self.dropped.unknown_labels += unknown.count() as u64;
+            }
+            Err(_) => self.dropped.detection_frames += 1,
+        }
+        classified
     }
 
     /// A whole depth image from `camera` (when a session records them): it is recorded; the
@@ -133,37 +175,31 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
         GazeRig { method, ..self.rig }.to_base(pixel, depth_m, &head_to_world)
     }
 
-    /// One gaze sample with the depth around it: its observation, handed to the engine.
-    /// The engine's events are appended to `events`.
+    /// One gaze sample with the depth around it: its 3D gaze point and its observation,
+    /// handed to the engine. The engine's events are appended to `events`.
     pub fn on_gaze(
         &mut self,
         sample: &GazeSample,
         depth: &DepthRoi,
         events: &mut Vec<Event>,
-    ) -> Result<Observation, InputError> {
+    ) -> Result<Gazed, InputError> {
         self.recorder.record(Record::Gaze(sample));
         self.recorder.record(Record::Depth {
             time_s: sample.time_s,
             roi: depth,
         });
-        let point = match self.gaze_point(sample, depth) {
-            Ok(p) => {
-                self.recorder.record(Record::GazePoint {
-                    time_s: sample.time_s,
-                    point: &p,
-                });
-                self.last_gaze_error = None;
-                Some(p)
-            }
-            Err(e) => {
-                self.last_gaze_error = Some(e);
-                None
-            }
-        };
-        let observation = self.observer.on_gaze(sample, point, &NoDepth);
+        let point = self.gaze_point(sample, depth);
+        match &point {
+            Ok(p) => self.recorder.record(Record::GazePoint {
+                time_s: sample.time_s,
+                point: p,
+            }),
+            Err(_) => self.dropped.gaze_points += 1,
+        }
+        let observation = self.observer.on_gaze(sample, point.clone().ok(), &NoDepth);
         self.recorder.record(Record::Observation(&observation));
         self.feed(&Input::Observation(observation), events)?;
-        Ok(observation)
+        Ok(Gazed { observation, point })
     }
 
     /// A control-loop tick: the engine polls the devices and advances its plan; then the
@@ -210,7 +246,10 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
     /// Hands an input to the engine; its events are recorded.
     fn feed(&mut self, input: &Input, events: &mut Vec<Event>) -> Result<(), InputError> {
         let first = events.len();
-        self.engine.handle(input, events)?;
+        if let Err(e) = self.engine.handle(input, events) {
+            self.dropped.inputs += 1;
+            return Err(e);
+        }
         for event in &events[first..] {
             self.recorder.record(Record::Event(event));
         }

@@ -62,6 +62,16 @@ pub enum WorldError {
     /// The engine refused an input (a bug of the simulator's clock).
     #[error("input refused: {0}")]
     Input(#[from] crate::engine::InputError),
+    /// The session refused a head pose of the simulated motion capture (a bug of the
+    /// simulator).
+    #[error("head pose refused: {0}")]
+    HeadPose(#[from] crate::perception::head_pose::PoseError),
+    /// The session refused a frame of the simulated detector (a bug of the simulator).
+    #[error("detector frame refused: {0}")]
+    Detections(#[from] crate::perception::tracking::TrackingError),
+    /// The simulated detector gave a label no class of the catalogue declares.
+    #[error("detector label `{0}` is in no class of the catalogue")]
+    UnknownLabel(String),
 }
 
 /// The engine's configuration for the simulated set-up.
@@ -304,8 +314,7 @@ impl World {
         let first_event = self.events.len();
         for dt in [STEP_S / 2.0, 0.0] {
             let pose = self.mocap.sample(t - dt, &self.head);
-            // A refused pose is simply not used; the head track says why on lookup.
-            let _ = self.session.on_head_pose(pose);
+            self.session.on_head_pose(pose)?;
         }
         let camera = self.head.camera_to_base(t);
         if self
@@ -313,7 +322,10 @@ impl World {
             .is_multiple_of((eye::RATE_HZ / super::detector::RATE_HZ) as u64)
         {
             let frame = self.detector.frame(t, &self.scene, &camera);
-            let _ = self.session.on_detections(&frame);
+            let classified = self.session.on_detections(&frame)?;
+            if let Some(label) = classified.unknown_labels().first() {
+                return Err(WorldError::UnknownLabel(label.to_string()));
+            }
             self.last_detections = Some(frame);
         }
         if let Some(images) = self.images.as_mut()
@@ -329,7 +341,8 @@ impl World {
             &camera,
             crate::session::scene_to_depth(&sample),
         );
-        self.last_observation = Some(self.session.on_gaze(&sample, &roi, &mut self.events)?);
+        let gazed = self.session.on_gaze(&sample, &roi, &mut self.events)?;
+        self.last_observation = Some(gazed.observation);
         self.last_input = Some((sample, roi));
         self.update_hand(t, out);
         self.session.tick(t, &mut self.events)?;
