@@ -129,6 +129,16 @@ impl Display for EventText<'_> {
                 StateName(m, *to),
                 Plan(m, *transition)
             ),
+            EventKind::Slowed {
+                index,
+                link,
+                requested,
+                speed,
+            } => write!(
+                f,
+                "step {} slowed near the face: {speed:.3} instead of {requested:.3} (the {link} nearest)",
+                index + 1
+            ),
             EventKind::PlanStarted { steps, .. } => write!(f, "plan started, {steps} steps"),
             EventKind::StepStarted {
                 index,

@@ -5,13 +5,14 @@
 
 mod depth_roi;
 mod recorder;
+pub mod safety_setup;
 pub mod setup;
 
 pub use depth_roi::DepthRoi;
 pub use recorder::{Devices, NoRecorder, Record, Recorder};
 pub use setup::{Setup, SetupError};
 
-use crate::engine::{Arm, Engine, Event, Glove, Input, InputError};
+use crate::engine::{Arm, Engine, Event, Glove, HeadPose, Input, InputError};
 use crate::perception::Observation;
 use crate::perception::camera::{CameraModel, Method, Pixel};
 use crate::perception::depth::DepthWindow;
@@ -117,12 +118,23 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
     }
 
     /// A head pose from the motion capture (refused, changing nothing, when it is not finite,
-    /// not a unit quaternion or older than the newest; see [`HeadTrack::push`]).
+    /// not a unit quaternion or older than the newest; see [`HeadTrack::push`]); a tracked one
+    /// the head track accepts goes on to the engine's safety layer, in the base frame.
     pub fn on_head_pose(&mut self, pose: PoseSample) -> Result<(), PoseError> {
         self.recorder.record(Record::HeadPose(&pose));
-        let pushed = self.head.push(pose);
-        self.dropped.head_poses += u64::from(pushed.is_err());
-        pushed
+        let time_s = pose.time_s;
+        let tracked = pose.tracked;
+        if let Err(e) = self.head.push(pose) {
+            self.dropped.head_poses += 1;
+            return Err(e);
+        }
+        if tracked && let Ok(head_to_world) = self.head.at(time_s) {
+            self.engine.head_pose(HeadPose {
+                time_s,
+                pose: self.rig.world_to_base * head_to_world,
+            });
+        }
+        Ok(())
     }
 
     /// A detector frame: its detections by class, and those left out with why (a label no

@@ -61,7 +61,9 @@ impl Narrator {
                 let line = line.map_or(0, |t| t.span.start_line_col().0);
                 format!("{} (line {line})", event.display(machine))
             }
-            EventKind::StepStarted { .. } => format!("  {}", event.display(machine)),
+            EventKind::StepStarted { .. } | EventKind::Slowed { .. } => {
+                format!("  {}", event.display(machine))
+            }
             EventKind::StepFinished { .. }
             | EventKind::IntentIgnored {
                 reason: IgnoreReason::Busy,

@@ -29,6 +29,7 @@ pub fn kind_name(kind: &EventKind) -> &'static str {
     match kind {
         EventKind::Dwell { .. } => "Dwell",
         EventKind::TransitionChosen { .. } => "TransitionChosen",
+        EventKind::Slowed { .. } => "Slowed",
         EventKind::PlanStarted { .. } => "PlanStarted",
         EventKind::StepStarted { .. } => "StepStarted",
         EventKind::StepFinished { .. } => "StepFinished",
@@ -99,6 +100,12 @@ pub fn detail(kind: &EventKind, machine: &Machine) -> Value {
             "transition": transition.0, "line": line(*transition), "from": name(*from),
             "to": name(*to), "actions": actions(*transition),
         }),
+        EventKind::Slowed {
+            index,
+            link,
+            requested,
+            speed,
+        } => json!({ "index": index, "link": link, "requested": requested, "speed": speed }),
         EventKind::PlanStarted { transition, steps } => {
             json!({ "transition": transition.0, "steps": steps })
         }
