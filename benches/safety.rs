@@ -8,14 +8,14 @@ mod common;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gazegrammar::drivers::sim::{SimArm, SimArmConfig};
-use gazegrammar::engine::{Arm, HeadPose, LinearLimits, Motion, Pace, SafeArm};
+use gazegrammar::engine::{Arm, EngineConfig, HeadPose, LinearLimits, Motion, Pace, SafeArm};
 use gazegrammar::perception::frames::Point3;
-use gazegrammar::sim::{rig, world};
+use gazegrammar::sim::rig;
 
 fn paths(c: &mut Criterion) {
     let mut arm = SafeArm::new(
         SimArm::new(SimArmConfig::default()),
-        world::engine_config().safety,
+        EngineConfig::default().safety,
     )
     .unwrap();
     arm.set_head_pose(HeadPose {

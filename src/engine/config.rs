@@ -4,7 +4,20 @@
 use nalgebra::Vector3;
 use thiserror::Error;
 
-use super::safety::{SafetyLimits, SafetyViolation};
+use super::body::{BodyModel, FaceZone, HeadShape, UserArm};
+use super::capsule::Capsule;
+use super::safety::{KeepOut, Margins, PlaneRestricts, SafetyLimits, SafetyPlane, SafetyViolation};
+use super::zone::Aabb;
+use crate::machine::verify::rotation::RotationLimits;
+use crate::perception::frames::Point3;
+
+/// Where [`EngineConfig::default`] seats its user's eyes, base frame, metres (the simulated
+/// user of `gazegrammar demo`).
+pub const SEATED_EYE_M: [f64; 3] = [0.58, 0.62, 0.42];
+
+/// Where [`EngineConfig::default`] puts the user's palm relative to the TCP, base frame,
+/// metres (12 cm below the tool flange).
+pub const PALM_OFFSET_M: [f64; 3] = [0.0, 0.0, -0.12];
 
 /// How the engine runs plans for one user on one robot.
 #[derive(Clone, Debug, PartialEq)]
@@ -58,5 +71,80 @@ impl EngineConfig {
             Some((name, _)) => Err(ConfigError::NotPositive(name)),
             None => Ok(()),
         }
+    }
+}
+
+impl Default for EngineConfig {
+    /// The configuration `gazegrammar demo` runs, the `engine` section of the shipped
+    /// `config/setup.yaml`: a workspace over the simulated table, the user's body as a
+    /// keep-out box and as a body model seated at [`SEATED_EYE_M`], the table as a safety
+    /// plane, the paper's speeds. A real rig measures its own workspace, body and offset.
+    fn default() -> Self {
+        EngineConfig {
+            safety: SafetyLimits {
+                workspace: Aabb::new(Point3::new(0.2, -0.6, 0.05), Point3::new(1.0, 0.6, 0.8)),
+                keep_outs: vec![KeepOut {
+                    name: "user's body".to_string(),
+                    zone: Aabb::new(Point3::new(0.3, 0.45, -0.5), Point3::new(0.9, 1.2, 1.5)),
+                }],
+                // The elbow and the wrist cuff stay above the table; the plane is 5 cm below
+                // its top so that the wrist (12 cm above the palm) can tilt a cup over a
+                // bowl's rim.
+                planes: vec![SafetyPlane {
+                    name: "table".to_string(),
+                    point: Point3::new(0.0, 0.0, -0.05),
+                    normal: Vector3::z_axis(),
+                    restricts: PlaneRestricts::ToolAndElbow,
+                }],
+                max_speed_m_s: 0.5,
+                max_acceleration_m_s2: 2.0,
+                max_angular_speed_rad_s: 1.5,
+                max_angular_acceleration_rad_s2: 4.0,
+                margins: Margins::DEFAULT,
+                rotation: RotationLimits::DEFAULT,
+                holding: None,
+                body: Some(seated_body()),
+            },
+            grasp_offset_m: Vector3::from(PALM_OFFSET_M),
+            linear_acceleration_m_s2: 1.0,
+            angular_acceleration_rad_s2: 2.0,
+            step_timeout_margin_s: 2.0,
+            position_tolerance_m: 1e-3,
+            angle_tolerance_rad: 1e-3,
+        }
+    }
+}
+
+/// The seated user's body: the head on the tracked rigid body (the glasses' camera frame:
+/// x right, y down, z forward), the torso behind the eyes at [`SEATED_EYE_M`], the right arm
+/// strapped at the wrist.
+fn seated_body() -> BodyModel {
+    let [x, y, _] = SEATED_EYE_M;
+    BodyModel {
+        head: HeadShape {
+            centre_m: Vector3::new(0.0, -0.005, -0.075),
+            radius_m: 0.12,
+            face_m: Vector3::new(0.0, 0.045, 0.0),
+        },
+        neck_radius_m: 0.06,
+        torso: Capsule::new(
+            Vector3::new(x, y + 0.12, -0.30),
+            Vector3::new(x, y + 0.12, 0.22),
+            0.16,
+        ),
+        face_zone: FaceZone {
+            radius_m: 0.25,
+            max_speed_m_s: 0.1,
+        },
+        arm: UserArm {
+            shoulder: Point3::new(x - 0.18, y + 0.08, 0.20),
+            upper_arm_m: 0.30,
+            forearm_m: 0.27,
+            elbow_flexion_rad: [0.0, 2.5],
+            lean_m: 0.5,
+            forearm_axis: Vector3::x_axis(),
+            forearm_rotation_rad: [-1.0, 2.45],
+        },
+        head_pose_max_age_s: 0.1,
     }
 }

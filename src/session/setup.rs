@@ -5,6 +5,8 @@
 //! YAML writes every `f64` so that it reads back to the same bits, and rotations are used as
 //! written (checked to be unit quaternions, not normalised again).
 
+use std::path::{Path, PathBuf};
+
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -29,9 +31,33 @@ pub const VERSION: u32 = 1;
 /// Why a set-up cannot be read or used.
 #[derive(Debug, Error)]
 pub enum SetupError {
-    /// The text is not YAML or does not fit the schema.
-    #[error("{0}")]
-    Yaml(String),
+    /// The text is not YAML or does not fit the schema (the message ends with the line and
+    /// column, when the YAML parser knows them).
+    #[error("{message}")]
+    Yaml {
+        /// What is wrong, and where.
+        message: String,
+        /// The line, from 1.
+        line: Option<usize>,
+        /// The column, from 1.
+        column: Option<usize>,
+    },
+    /// The file cannot be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A set-up file that does not read (its path with what is wrong).
+    #[error("{}: {error}", path.display())]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        error: Box<SetupError>,
+    },
     /// Another version of the document.
     #[error("version {found} is not supported (this build reads version {VERSION})")]
     Version {
@@ -265,10 +291,22 @@ impl Setup {
         serde_yaml::to_string(self).unwrap_or_default()
     }
 
+    /// Reads and checks a set-up file (such as the shipped `config/setup.yaml`); an error
+    /// names the file, and the line and column where the YAML is wrong.
+    pub fn read(path: &Path) -> Result<Self, SetupError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SetupError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Setup::from_yaml(&text).map_err(|error| SetupError::File {
+            path: path.to_path_buf(),
+            error: Box::new(error),
+        })
+    }
+
     /// Reads and checks a document: its version first, then the schema and every value.
     pub fn from_yaml(text: &str) -> Result<Self, SetupError> {
-        let value: serde_yaml::Value =
-            serde_yaml::from_str(text).map_err(|e| SetupError::Yaml(e.to_string()))?;
+        let value: serde_yaml::Value = serde_yaml::from_str(text).map_err(yaml_error)?;
         let found = value
             .get("version")
             .and_then(serde_yaml::Value::as_u64)
@@ -276,8 +314,8 @@ impl Setup {
         if found != u64::from(VERSION) {
             return Err(SetupError::Version { found });
         }
-        let setup: Setup =
-            serde_yaml::from_value(value).map_err(|e| SetupError::Yaml(e.to_string()))?;
+        // From the text again, not the value, so that a schema error keeps its line and column.
+        let setup: Setup = serde_yaml::from_str(text).map_err(yaml_error)?;
         setup.rig.gaze_rig()?;
         setup.depth.window()?;
         setup.arm.initial_tool()?;
@@ -310,6 +348,15 @@ impl Setup {
             engine,
             recorder,
         ))
+    }
+}
+
+fn yaml_error(e: serde_yaml::Error) -> SetupError {
+    let location = e.location();
+    SetupError::Yaml {
+        message: e.to_string(),
+        line: location.as_ref().map(serde_yaml::Location::line),
+        column: location.as_ref().map(serde_yaml::Location::column),
     }
 }
 

@@ -10,8 +10,9 @@ use rand_pcg::Pcg64;
 use crate::perception::camera::{CameraModel, Distortion, FieldOfView, Intrinsics};
 use crate::perception::frames::{Base, Camera, Head, Isometry, Point3, World};
 
-/// The nominal position of the depth camera on the seated user's head, base frame, metres.
-pub const EYE_M: [f64; 3] = [0.58, 0.62, 0.42];
+/// The nominal position of the depth camera on the seated user's head, base frame, metres
+/// (where the engine's default configuration seats its user).
+pub const EYE_M: [f64; 3] = crate::engine::config::SEATED_EYE_M;
 
 /// The glasses' depth camera (the scene image is aligned to it): an Intel RealSense D435
 /// depth stream at 1280×720 with the datasheet field of view for the paper's method.

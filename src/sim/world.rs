@@ -18,12 +18,7 @@ use crate::catalog::Catalog;
 use crate::drivers::sim::{
     ArmCommand, HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig,
 };
-use crate::engine::capsule::Capsule;
-use crate::engine::{
-    Aabb, Arm, BodyModel, Engine, EngineConfig, Event, EventKind, FaceZone, Glove, GloveCommand,
-    HeadShape, KeepOut, Margins, PlaneRestricts, SafetyLimits, SafetyPlane, UserArm,
-};
-use crate::machine::verify::rotation::RotationLimits;
+use crate::engine::{Arm, Engine, EngineConfig, Event, EventKind, Glove, GloveCommand};
 use crate::machine::{Machine, Verified};
 use crate::perception::camera::Method;
 use crate::perception::frames::{Base, Point3};
@@ -36,8 +31,7 @@ use crate::session::{NoRecorder, Recorder, Session, Setup, SetupError};
 
 /// The simulation's time step: one gaze sample, seconds.
 pub const STEP_S: f64 = 1.0 / eye::RATE_HZ;
-/// Where the user's palm is relative to the TCP, base frame (the per-user calibration).
-pub const PALM_OFFSET_M: [f64; 3] = [0.0, 0.0, -0.12];
+pub use crate::engine::config::PALM_OFFSET_M;
 
 /// What a simulated session is made of.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,75 +69,6 @@ pub enum WorldError {
     /// The simulated detector gave a label no class of the catalogue declares.
     #[error("detector label `{0}` is in no class of the catalogue")]
     UnknownLabel(String),
-}
-
-/// The engine's configuration for the simulated set-up.
-pub fn engine_config() -> EngineConfig {
-    EngineConfig {
-        safety: SafetyLimits {
-            workspace: Aabb::new(Point3::new(0.2, -0.6, 0.05), Point3::new(1.0, 0.6, 0.8)),
-            keep_outs: vec![KeepOut {
-                name: "user's body".to_string(),
-                zone: Aabb::new(Point3::new(0.3, 0.45, -0.5), Point3::new(0.9, 1.2, 1.5)),
-            }],
-            // The elbow and the wrist cuff stay above the table; the plane is 5 cm below its
-            // top so that the wrist (12 cm above the palm) can tilt a cup over a bowl's rim.
-            planes: vec![SafetyPlane {
-                name: "table".to_string(),
-                point: Point3::new(0.0, 0.0, -0.05),
-                normal: Vector3::z_axis(),
-                restricts: PlaneRestricts::ToolAndElbow,
-            }],
-            max_speed_m_s: 0.5,
-            max_acceleration_m_s2: 2.0,
-            max_angular_speed_rad_s: 1.5,
-            max_angular_acceleration_rad_s2: 4.0,
-            margins: Margins::DEFAULT,
-            rotation: RotationLimits::DEFAULT,
-            holding: None,
-            body: Some(body()),
-        },
-        grasp_offset_m: Vector3::from(PALM_OFFSET_M),
-        linear_acceleration_m_s2: 1.0,
-        angular_acceleration_rad_s2: 2.0,
-        step_timeout_margin_s: 2.0,
-        position_tolerance_m: 1e-3,
-        angle_tolerance_rad: 1e-3,
-    }
-}
-
-/// The seated user's body: the head on the tracked rigid body (the glasses' camera frame:
-/// x right, y down, z forward), the torso behind the eyes at [`rig::EYE_M`], the right arm
-/// strapped at the wrist.
-pub fn body() -> BodyModel {
-    let [x, y, _] = rig::EYE_M;
-    BodyModel {
-        head: HeadShape {
-            centre_m: Vector3::new(0.0, -0.005, -0.075),
-            radius_m: 0.12,
-            face_m: Vector3::new(0.0, 0.045, 0.0),
-        },
-        neck_radius_m: 0.06,
-        torso: Capsule::new(
-            Vector3::new(x, y + 0.12, -0.30),
-            Vector3::new(x, y + 0.12, 0.22),
-            0.16,
-        ),
-        face_zone: FaceZone {
-            radius_m: 0.25,
-            max_speed_m_s: 0.1,
-        },
-        arm: UserArm {
-            shoulder: Point3::new(x - 0.18, y + 0.08, 0.20),
-            upper_arm_m: 0.30,
-            forearm_m: 0.27,
-            elbow_flexion_rad: [0.0, 2.5],
-            lean_m: 0.5,
-            forearm_axis: Vector3::x_axis(),
-            forearm_rotation_rad: [-1.0, 2.45],
-        },
-        head_pose_max_age_s: 0.1,
-    }
 }
 
 /// What the hand did, for judging the actions of a task.
@@ -226,6 +151,19 @@ impl World {
         config: &SimConfig,
         recorder: Box<dyn Recorder>,
     ) -> Result<Self, WorldError> {
+        World::with_setup(verified, &setup(), classes, config, recorder)
+    }
+
+    /// [`World::with_recorder`] whose session is built from `setup` (such as the shipped
+    /// `config/setup.yaml`) instead of [`setup`]; the simulated camera, head and devices stay
+    /// those of the simulated rig, so the set-up should describe that rig.
+    pub fn with_setup(
+        verified: Verified,
+        setup: &Setup,
+        classes: &[&str],
+        config: &SimConfig,
+        recorder: Box<dyn Recorder>,
+    ) -> Result<Self, WorldError> {
         let mut layout = stream(config.seed, config.subject, 1);
         let (scene, _) = Scene::random(verified.catalog(), classes, &mut layout)?;
         let camera = rig::camera();
@@ -239,7 +177,8 @@ impl World {
             ..SimGloveConfig::default()
         });
         let hand = glove.contents();
-        let session = session(verified, glove, recorder)?;
+        let arm = SimArm::new(SimArmConfig::default());
+        let session = setup.session(verified, arm, glove, recorder)?;
         let noise = config.noise;
         let mut head_rng = stream(config.seed, config.subject, 2);
         Ok(World {
@@ -593,7 +532,7 @@ pub fn setup() -> Setup {
         head_pose: (&PoseLimits::default()).into(),
         observer: ObserverConfig::default(),
         grasp_calibration: grasp_calibration(),
-        engine: (&engine_config()).into(),
+        engine: (&EngineConfig::default()).into(),
         arm: ArmSetup::twin(SimArmConfig::default()),
         glove: GloveKind::Sim,
     }

@@ -93,7 +93,7 @@ pub fn config() -> EngineConfig {
             margins: Margins::DEFAULT,
             rotation: RotationLimits::DEFAULT,
             holding: None,
-            body: Some(gazegrammar::sim::world::body()),
+            body: EngineConfig::default().safety.body,
         },
         grasp_offset_m: grasp_offset(),
         linear_acceleration_m_s2: 1.0,
