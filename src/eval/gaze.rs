@@ -339,17 +339,24 @@ pub fn table(report: &GazeReport) -> String {
 
 /// The report as CSV: one row per method and subject, then the overall rows.
 pub fn csv(report: &GazeReport) -> String {
-    let mut out = String::from("method,subject,mean_m,sd_m\n");
-    for m in &report.methods {
-        for (s, v) in m.per_subject_m.iter().enumerate() {
-            out += &format!("{},{},{},{}\n", m.method, s + 1, v.mean, v.sd);
-        }
-        out += &format!(
-            "{},all,{},{}\n",
-            m.method, m.euclidean_m.mean, m.euclidean_m.sd
-        );
-    }
-    out
+    let rows = report.methods.iter().flat_map(|m| {
+        let subjects = m.per_subject_m.iter().enumerate().map(|(s, v)| {
+            vec![
+                m.method.clone(),
+                (s + 1).to_string(),
+                v.mean.to_string(),
+                v.sd.to_string(),
+            ]
+        });
+        let all = vec![
+            m.method.clone(),
+            "all".to_string(),
+            m.euclidean_m.mean.to_string(),
+            m.euclidean_m.sd.to_string(),
+        ];
+        subjects.chain(std::iter::once(all))
+    });
+    super::csv_table(&["method", "subject", "mean_m", "sd_m"], rows)
 }
 
 /// Euclidean error per subject, both methods, in millimetres, like the paper's figure.

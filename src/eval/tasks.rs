@@ -245,13 +245,24 @@ impl TaskReport {
 
     /// One CSV row per task, participant and action.
     pub fn csv(&self) -> String {
-        let mut out = String::from("task,participant,action,successes,attempts\n");
-        for ((code, subject), row) in self.counts() {
-            for (action, (ok, n)) in row {
-                out += &format!("{code},P{subject},{},{ok},{n}\n", action.name());
-            }
-        }
-        out
+        let rows = self
+            .counts()
+            .into_iter()
+            .flat_map(|((code, subject), row)| {
+                row.into_iter().map(move |(action, (ok, n))| {
+                    vec![
+                        code.to_string(),
+                        format!("P{subject}"),
+                        action.name().to_string(),
+                        ok.to_string(),
+                        n.to_string(),
+                    ]
+                })
+            });
+        super::csv_table(
+            &["task", "participant", "action", "successes", "attempts"],
+            rows,
+        )
     }
 
     /// Success per action per task over all participants, for the chart.
