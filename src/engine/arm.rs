@@ -127,6 +127,15 @@ pub enum ArmError {
 
 /// An arm that moves the tool (the TCP) of the user's wrist. Commands start a motion and return
 /// at once; `poll` advances the driver to the given time and reports the status.
+///
+/// The engine's completion rule: a move or a turn is done when `poll` has reported
+/// [`ArmStatus::Steady`] with [`Arm::pose`] within
+/// [`EngineConfig::position_tolerance_m`](super::EngineConfig::position_tolerance_m) and
+/// [`angle_tolerance_rad`](super::EngineConfig::angle_tolerance_rad) of the step's target; a
+/// step not done within its nominal duration plus
+/// [`step_timeout_margin_s`](super::EngineConfig::step_timeout_margin_s) fails and the arm is
+/// stopped. Every command the engine gives has passed the safety layer and
+/// [`Arm::check_reachable`]. `examples/embed.rs` implements one.
 pub trait Arm {
     /// Starts a straight-line move of the TCP to `target` (base frame) within `limits`.
     fn move_linear(

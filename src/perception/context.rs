@@ -29,11 +29,11 @@ pub const OVERLAP_TOLERANCE: f64 = 1e-6;
 /// centre), then by the other measure, each equal within [`OVERLAP_TOLERANCE`]; then the
 /// older track (the lower id).
 fn overlap_order(rule: OverlapRule, p: ScenePixel, a: &Track, b: &Track) -> Ordering {
-    let area = |t: &Track| t.bbox.area();
-    let distance = |t: &Track| t.bbox.centre().distance(p);
-    let (first, second): (&dyn Fn(&Track) -> f64, &dyn Fn(&Track) -> f64) = match rule {
-        OverlapRule::Smallest => (&area, &distance),
-        OverlapRule::Nearest => (&distance, &area),
+    let area = (a.bbox.area(), b.bbox.area());
+    let distance = (a.bbox.centre().distance(p), b.bbox.centre().distance(p));
+    let (first, second) = match rule {
+        OverlapRule::Smallest => (area, distance),
+        OverlapRule::Nearest => (distance, area),
     };
     let tolerant = |x: f64, y: f64| {
         if (x - y).abs() <= OVERLAP_TOLERANCE * x.abs().max(y.abs()) {
@@ -44,8 +44,8 @@ fn overlap_order(rule: OverlapRule, p: ScenePixel, a: &Track, b: &Track) -> Orde
     };
     (!a.bbox.contains(p))
         .cmp(&!b.bbox.contains(p))
-        .then_with(|| tolerant(first(a), first(b)))
-        .then_with(|| tolerant(second(a), second(b)))
+        .then_with(|| tolerant(first.0, first.1))
+        .then_with(|| tolerant(second.0, second.1))
         .then_with(|| a.id.cmp(&b.id))
 }
 

@@ -52,6 +52,21 @@ pub struct Dropped {
     pub inputs: u64,
 }
 
+impl std::fmt::Display for Dropped {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} head poses, {} detector frames, {} unknown labels, {} gaze samples without a \
+             point and {} inputs refused",
+            self.head_poses,
+            self.detection_frames,
+            self.unknown_labels,
+            self.gaze_points,
+            self.inputs
+        )
+    }
+}
+
 /// One running session: perception in front of the engine.
 pub struct Session<A: Arm, G: Glove, R: Recorder = NoRecorder> {
     observer: Observer,
@@ -188,7 +203,9 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
     }
 
     /// One gaze sample with the depth around it: its 3D gaze point and its observation,
-    /// handed to the engine. The engine's events are appended to `events`.
+    /// handed to the engine. The engine's events are appended to `events`. A chosen plan only
+    /// moves on through [`Session::tick`], which the controller calls every loop; without it
+    /// the plan never ends and every later intent is ignored as busy.
     pub fn on_gaze(
         &mut self,
         sample: &GazeSample,
