@@ -20,6 +20,7 @@ pub use nalgebra;
 pub mod catalog;
 pub mod drivers;
 pub mod engine;
+#[cfg(feature = "sim")]
 pub mod eval;
 pub mod grammar;
 pub mod machine;
@@ -31,6 +32,7 @@ pub mod ros2;
 #[cfg(feature = "ros2msg")]
 pub mod ros2msg;
 pub mod session;
+#[cfg(feature = "sim")]
 pub mod sim;
 #[cfg(feature = "ur")]
 pub mod ursim;

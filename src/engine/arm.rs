@@ -7,8 +7,8 @@ use thiserror::Error;
 use super::kinematics::Joints;
 use super::motion::Motion;
 use super::pose::Pose;
-use super::safety::SafetyViolation;
 use super::twin::ArmModel;
+use super::violation::SafetyViolation;
 
 /// Speed and acceleration limits of a straight-line tool move.
 #[derive(Clone, Copy, Debug, PartialEq)]

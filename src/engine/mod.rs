@@ -80,6 +80,7 @@ pub mod runner;
 pub mod safety;
 pub mod step;
 pub mod twin;
+pub mod violation;
 pub mod zone;
 
 pub use arm::{

@@ -5,6 +5,7 @@
 pub mod codes;
 pub mod compile;
 pub mod export;
+#[cfg(feature = "testing")]
 pub mod generate;
 pub mod load;
 pub mod model;

@@ -280,7 +280,7 @@ impl BodySetup {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "sim"))]
 mod tests {
     use crate::session::Setup;
 

@@ -10,7 +10,8 @@
 mod limits;
 mod whole_arm;
 
-pub use limits::{KeepOut, Margins, PlaneRestricts, SafetyLimits, SafetyPlane, SafetyViolation};
+pub use super::violation::SafetyViolation;
+pub use limits::{KeepOut, Margins, PlaneRestricts, SafetyLimits, SafetyPlane};
 pub use whole_arm::{ArmState, Pace, PathCheck, Sample};
 
 use super::arm::{AngularLimits, Arm, ArmError, ArmStatus, LinearLimits, ToolRotation};

@@ -19,7 +19,8 @@ use crate::engine::motion::Motion;
 use crate::engine::pose::Pose;
 use crate::engine::twin::ArmModel;
 
-use super::limits::{PlaneRestricts, SafetyLimits, SafetyViolation};
+use super::limits::{PlaneRestricts, SafetyLimits};
+use crate::engine::violation::SafetyViolation;
 
 /// Where the arm is: its joints and the wrist's rotation from the holding orientation,
 /// unwrapped (so that a full turn is not mistaken for none).
