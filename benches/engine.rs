@@ -11,12 +11,10 @@ use std::path::Path;
 use criterion::{Criterion, criterion_group, criterion_main};
 use gazegrammar::catalog::Catalog;
 use gazegrammar::drivers::sim::{SimArm, SimArmConfig, SimGlove, SimGloveConfig};
-use gazegrammar::engine::{Aabb, Engine, EngineConfig, Event, Input, Margins, SafetyLimits};
-use gazegrammar::machine::verify::rotation::RotationLimits;
+use gazegrammar::engine::{Engine, EngineConfig, Event, Input, SafetyLimits};
 use gazegrammar::machine::{Acceptance, GrammarFiles, load};
 use gazegrammar::perception::frames::Point3;
 use gazegrammar::perception::{GazedObject, Observation, Region};
-use nalgebra::Vector3;
 
 type SimEngine = Engine<SimArm, SimGlove>;
 
@@ -29,26 +27,16 @@ fn engine() -> (SimEngine, Catalog) {
     };
     let verified = load(&files, &Acceptance::default()).unwrap();
     let catalog = verified.catalog().clone();
+    // The demo's configuration without keep-outs, planes or a body: the bare engine.
+    let demo = EngineConfig::default();
     let config = EngineConfig {
         safety: SafetyLimits {
-            workspace: Aabb::new(Point3::new(0.2, -0.6, 0.05), Point3::new(1.0, 0.6, 0.8)),
             keep_outs: Vec::new(),
             planes: Vec::new(),
-            max_speed_m_s: 0.5,
-            max_acceleration_m_s2: 2.0,
-            max_angular_speed_rad_s: 1.5,
-            max_angular_acceleration_rad_s2: 4.0,
-            margins: Margins::DEFAULT,
-            rotation: RotationLimits::DEFAULT,
-            holding: None,
             body: None,
+            ..demo.safety.clone()
         },
-        grasp_offset_m: Vector3::new(0.0, 0.0, -0.12),
-        linear_acceleration_m_s2: 1.0,
-        angular_acceleration_rad_s2: 2.0,
-        step_timeout_margin_s: 2.0,
-        position_tolerance_m: 1e-3,
-        angle_tolerance_rad: 1e-3,
+        ..demo
     };
     let arm = SimArm::new(SimArmConfig::default());
     let glove = SimGlove::new(SimGloveConfig::default());
