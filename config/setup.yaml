@@ -35,8 +35,10 @@ depth: {window_px: 5, min_m: 0.1, max_m: 5.0}
 
 # The head track: a gaze sample may be at most max_age_s newer than the newest head pose;
 # gaps up to max_gap_s are interpolated across; a quaternion's norm may be off by
-# unit_tolerance; capacity poses are kept.
-head_pose: {max_age_s: 0.05, max_gap_s: 0.05, unit_tolerance: 0.001, capacity: 480}
+# unit_tolerance; capacity poses are kept. A running plan stops when a tick finds no head
+# pose within stop_plans_after_s of it (leave it out and plans go on).
+head_pose:
+  {max_age_s: 0.05, max_gap_s: 0.05, unit_tolerance: 0.001, capacity: 480, stop_plans_after_s: 0.05}
 
 # Context and intent (README, "Context and intent").
 observer:

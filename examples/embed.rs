@@ -301,6 +301,15 @@ impl Glove for StandInGlove {
         Ok(())
     }
 
+    /// A closed hand stays closed; a hand still closing stops short (and reads open).
+    fn hold(&mut self, now_s: f64) -> Result<(), GloveError> {
+        if self.closing_since_s.is_some_and(|t| now_s - t < 0.5) {
+            self.closing_since_s = None;
+        }
+        self.status = GloveStatus::Still;
+        Ok(())
+    }
+
     fn poll(&mut self, now_s: f64) -> Result<GloveStatus, GloveError> {
         let closed = self.closing_since_s.is_some_and(|t| now_s - t >= 0.5);
         if closed {

@@ -542,3 +542,25 @@ fn a_detector_label_in_no_class_is_said_once() {
     let dropped = b.session().unwrap().dropped();
     assert_eq!(dropped.unknown_labels, 2);
 }
+
+/// The shipped node configuration protects the user as the simulated set-up does: the same
+/// body model (head, neck, torso, face zone, strapped arm), safety planes and margins (to
+/// the micrometre: the file writes decimals).
+#[test]
+fn the_shipped_node_config_models_the_users_body() {
+    let node = config().engine.engine_config().safety;
+    let sim = gazegrammar::engine::EngineConfig::default().safety;
+    let rounded = |what: &dyn std::fmt::Debug| format!("{what:.6?}");
+    let (Some(mut node_body), Some(sim_body)) = (node.body, sim.body) else {
+        panic!("the node's config has no body model");
+    };
+    // A point prints at full precision: compared apart, to the micrometre.
+    let (a, b) = (node_body.arm.shoulder, sim_body.arm.shoulder);
+    let apart = (a.x() - b.x()).hypot(a.y() - b.y()).hypot(a.z() - b.z());
+    assert!(apart < 1e-6, "shoulders {apart} m apart");
+    node_body.arm.shoulder = sim_body.arm.shoulder;
+    assert!(!node.planes.is_empty());
+    assert_eq!(rounded(&node_body), rounded(&sim_body));
+    assert_eq!(rounded(&node.planes), rounded(&sim.planes));
+    assert_eq!(node.margins, sim.margins);
+}

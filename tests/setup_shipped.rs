@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use gazegrammar::drivers::sim::{SimArm, SimArmConfig};
 use gazegrammar::engine::EngineConfig;
 use gazegrammar::session::{NoRecorder, Setup, SetupError};
 use gazegrammar::sim::setup::load_assist;
@@ -20,11 +21,21 @@ fn shipped() -> PathBuf {
 #[test]
 fn the_shipped_setup_is_the_simulated_rig() {
     let simulated = world::setup().to_yaml();
-    let read = Setup::read(&shipped())
+    let mut read = Setup::read(&shipped())
         .unwrap_or_else(|e| panic!("{e}; the simulated set-up reads:\n{simulated}"));
+    let sim = world::setup();
+    // The arm's start is the forward kinematics of its joints: equal to the last rounding
+    // of the kinematics, not bit for bit.
+    let (file, fk) = (&read.arm.initial_tool, &sim.arm.initial_tool);
+    let near = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(a, b)| (a - b).abs() < 1e-9);
+    assert!(
+        near(&file.translation_m, &fk.translation_m)
+            && near(&file.rotation_xyzw, &fk.rotation_xyzw),
+        "config/setup.yaml's arm.initial_tool {file:?} is not the simulated arm's {fk:?}"
+    );
+    read.arm.initial_tool = *fk;
     assert_eq!(
-        read,
-        world::setup(),
+        read, sim,
         "config/setup.yaml is not the simulated set-up, which reads:\n{simulated}"
     );
     assert_eq!(read.engine.engine_config(), EngineConfig::default());
@@ -45,6 +56,7 @@ fn a_session_from_the_shipped_setup_runs_pick_and_place() {
         &["cup", "bowl"],
         &config,
         Box::new(NoRecorder),
+        SimArm::new(SimArmConfig::default()),
     )
     .unwrap();
     let mut lines = Vec::new();

@@ -79,9 +79,7 @@ pub fn compile(grammar: &Path, catalog: &CatalogArgs) -> Result<Compiled, u8> {
         .files(grammar)
         .and_then(|files| compile_files(&files))
         .map_err(|e| {
-            for d in e.diagnostics() {
-                eprint!("{}", render::human(d));
-            }
+            eout!("{}", render::human_all(e.diagnostics()));
             status(&e)
         })
 }
@@ -164,10 +162,11 @@ impl Outcome {
 
     /// Every diagnostic rendered, then [`Outcome::summary`], on stderr.
     pub fn print_human(&self) {
+        let mut renderer = render::Renderer::new();
         for d in &self.diagnostics {
-            eprintln!("{}", render::human(d));
+            eoutln!("{}", renderer.render(d));
         }
-        eprintln!("{}", self.summary());
+        eoutln!("{}", self.summary());
     }
 
     /// `assist: 4 states, 9 transitions, 3 properties verified`, or what failed.

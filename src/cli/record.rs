@@ -11,18 +11,19 @@ use std::rc::Rc;
 use gazegrammar::machine::Verified;
 use gazegrammar::record::writer::create_file;
 use gazegrammar::record::{McapRecorder, Provenance};
-use gazegrammar::sim::world::setup;
+use gazegrammar::session::Setup;
 
 /// The demo's recorder, shared so it can be finished after the run.
 pub type Shared = Rc<RefCell<McapRecorder<BufWriter<File>>>>;
 
 /// Opens the recording of a simulated session at `path`, storing the grammar, objects and
-/// actions files (`[grammar, objects, actions]`) and the `settings`.
+/// actions files (`[grammar, objects, actions]`), the `settings` and the session's `setup`.
 pub fn create(
     path: &Path,
     [grammar, objects, actions]: [&Path; 3],
     settings: &[(&str, String)],
     verified: &Verified,
+    setup: &Setup,
 ) -> Result<Shared, String> {
     let machine = verified.machine();
     let mut metadata = BTreeMap::from([
@@ -36,7 +37,7 @@ pub fn create(
         path,
         machine,
         &verified.catalog().objects,
-        &setup(),
+        setup,
         &provenance,
     )
     .map_err(|e| e.to_string())?;

@@ -1,11 +1,12 @@
 //! The engine's configuration: the safety limits, the user's TCP offset, accelerations,
-//! tolerances and timeouts.
+//! tolerances, timeouts, and what the glove does when the engine stops.
 
 use nalgebra::Vector3;
 use thiserror::Error;
 
 use super::body::{BodyModel, FaceZone, HeadShape, UserArm};
 use super::capsule::Capsule;
+use super::glove::GloveStop;
 use super::safety::{KeepOut, Margins, PlaneRestricts, SafetyLimits, SafetyPlane, SafetyViolation};
 use super::zone::Aabb;
 use crate::machine::verify::rotation::RotationLimits;
@@ -37,6 +38,8 @@ pub struct EngineConfig {
     pub position_tolerance_m: f64,
     /// How close to its target orientation the tool must come, radians.
     pub angle_tolerance_rad: f64,
+    /// What the glove does when the engine stops (emergency stop, fault, lost glove link).
+    pub glove_on_stop: GloveStop,
 }
 
 /// A configuration value that cannot be used.
@@ -111,6 +114,7 @@ impl Default for EngineConfig {
             step_timeout_margin_s: 2.0,
             position_tolerance_m: 1e-3,
             angle_tolerance_rad: 1e-3,
+            glove_on_stop: GloveStop::default(),
         }
     }
 }

@@ -8,8 +8,8 @@
 use std::fmt::{self, Display, Formatter};
 
 use super::arm::{ArmFault, Unreachable};
-use super::event::{DeviceFault, Event, EventKind, FaultReason, IgnoreReason};
-use super::glove::{GloveFault, GloveStatus};
+use super::event::{DeviceFault, Event, EventKind, FaultReason, IgnoreReason, StopCause};
+use super::glove::{GloveFault, GloveStatus, GloveStop};
 use super::plan::Primitive;
 use crate::catalog::ClassId;
 use crate::machine::{Machine, StateId, TransitionId};
@@ -79,6 +79,7 @@ impl FaultReason {
             }
             FaultReason::Arm(fault) => write!(f, "arm fault: {fault}"),
             FaultReason::ArmDriver(e) => write!(f, "arm driver: {e}"),
+            FaultReason::Glove(fault) => write!(f, "glove fault: {fault}"),
             FaultReason::GloveContradicts { state, observed } => write!(
                 f,
                 "the glove reads {observed}, which {} cannot be",
@@ -167,6 +168,22 @@ impl Display for EventText<'_> {
                 StateName(m, *from),
                 StateName(m, *to)
             ),
+            EventKind::GloveStopped { how, cause } => {
+                let how = match how {
+                    GloveStop::Hold => "glove held where it is",
+                    GloveStop::Open => "glove opened",
+                };
+                let cause = match cause {
+                    StopCause::EmergencyStop => "the emergency stop",
+                    StopCause::Fault => "the fault",
+                };
+                write!(f, "{how} after {cause}")
+            }
+            EventKind::GraspLostDuringPlan { index, .. } => write!(
+                f,
+                "grasp lost at step {}: arm stopped, plan dropped",
+                index + 1
+            ),
             EventKind::Halted => f.write_str("halted by the emergency stop"),
             EventKind::Reset => f.write_str("reset"),
         }
@@ -252,6 +269,7 @@ impl Display for ArmFault {
             ArmFault::JointSpeedLimit => "a joint would exceed its speed limit",
             ArmFault::Singularity => "singularity or out of reach",
             ArmFault::ConnectionLost => "connection to the controller lost",
+            ArmFault::Watchdog => "the controller's watchdog stopped the arm (no heartbeat)",
             ArmFault::Controller => "controller fault",
         })
     }

@@ -323,6 +323,9 @@ pub fn replay_with<R: Read>(
         match run.feed(&channel.topic, time_s, data, &mut report) {
             Ok(Some(divergence)) => {
                 report.divergence = Some(divergence);
+                // The rest is not replayed, but it is read: damage after the divergence is
+                // still damage.
+                report.damage = rest_damage(&mut reader);
                 return Ok(report);
             }
             Ok(None) => {}
@@ -339,6 +342,16 @@ pub fn replay_with<R: Read>(
         report.divergence = Some(d);
     }
     Ok(report)
+}
+
+/// Reads the rest of the file; the damage found there, if any.
+fn rest_damage<R: Read>(reader: &mut RecordingReader<R>) -> Option<String> {
+    while let Some(item) = reader.next_item() {
+        if let Err(e) = item {
+            return Some(e.to_string());
+        }
+    }
+    None
 }
 
 /// A command as compared: the primitive, its target and limits, exactly (`f64`'s `Display`

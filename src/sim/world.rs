@@ -1,6 +1,8 @@
 //! The simulated world in one loop: the scene, the user's head and eyes, the devices, the
-//! hand, and the real session (perception + engine + simulated UR10 and glove), stepped at
-//! the eye tracker's 60 Hz on a simulated clock.
+//! hand, and the real session (perception + engine + an arm and the simulated glove),
+//! stepped at the eye tracker's 60 Hz on a simulated clock. The arm is the simulated UR10,
+//! or any other [`Arm`] (the UR driver on a controller, for a hardware-in-the-loop run paced
+//! at real time): the hand follows the tool pose the arm reports.
 
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
@@ -15,10 +17,8 @@ use super::noise::{Noise, chance, gaussian};
 use super::rig::{self, SimHead};
 use super::scene::{Scene, SceneError, Solid};
 use crate::catalog::Catalog;
-use crate::drivers::sim::{
-    ArmCommand, HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig,
-};
-use crate::engine::{Arm, Engine, EngineConfig, Event, EventKind, Glove, GloveCommand};
+use crate::drivers::sim::{HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig};
+use crate::engine::{Arm, Engine, EngineConfig, Event, EventKind, Glove, GloveCommand, Primitive};
 use crate::machine::{Machine, Verified};
 use crate::perception::camera::Method;
 use crate::perception::frames::{Base, Point3};
@@ -26,7 +26,7 @@ use crate::perception::gaze3d::GazeRig;
 use crate::perception::grasp_classifier::GraspCalibration;
 use crate::perception::head_pose::PoseLimits;
 use crate::perception::observer::ObserverConfig;
-use crate::session::setup::{ArmSetup, DepthSetup, GloveKind};
+use crate::session::setup::{ArmSetup, DepthSetup, GloveKind, HeadPoseSetup};
 use crate::session::{NoRecorder, Recorder, Session, Setup, SetupError};
 
 /// The simulation's time step: one gaze sample, seconds.
@@ -84,10 +84,14 @@ pub struct HandLog {
     pub slipped: bool,
 }
 
-/// The simulated world.
-pub struct World {
-    /// The real session on simulated devices.
-    pub session: Session<SimArm, SimGlove, Box<dyn Recorder>>,
+/// Called at the start of every step with the step's time on the simulated clock, seconds
+/// (a hardware-in-the-loop run waits there for the wall clock).
+pub type Pacer = Box<dyn FnMut(f64)>;
+
+/// The simulated world, with the simulated UR10 or another arm.
+pub struct World<A: Arm = SimArm> {
+    /// The real session on the arm and the simulated glove.
+    pub session: Session<A, SimGlove, Box<dyn Recorder>>,
     /// The table and the objects.
     pub scene: Scene,
     /// What the hand did.
@@ -117,8 +121,10 @@ pub struct World {
     rng: Pcg64,
     step: u64,
     glove_seen: usize,
-    arm_seen: usize,
+    /// Events already looked at for arm steps the hand acts on.
+    events_seen: usize,
     narrator: Narrator,
+    pacer: Option<Pacer>,
 }
 
 /// The whole depth images a world renders: the decimated camera, every `period` steps.
@@ -151,18 +157,31 @@ impl World {
         config: &SimConfig,
         recorder: Box<dyn Recorder>,
     ) -> Result<Self, WorldError> {
-        World::with_setup(verified, &setup(), classes, config, recorder)
+        let arm = SimArm::new(SimArmConfig::default());
+        World::with_setup(verified, &setup(), classes, config, recorder, arm)
     }
 
-    /// [`World::with_recorder`] whose session is built from `setup` (such as the shipped
-    /// `config/setup.yaml`) instead of [`setup`]; the simulated camera, head and devices stay
-    /// those of the simulated rig, so the set-up should describe that rig.
+    /// True when the last events include a chosen transition.
+    pub fn chosen(events: &[Event]) -> bool {
+        events
+            .iter()
+            .any(|e| matches!(e.kind, EventKind::TransitionChosen { .. }))
+    }
+}
+
+impl<A: Arm> World<A> {
+    /// A world on `arm`, whose session is built from `setup` (such as the shipped
+    /// `config/setup.yaml`, or [`setup`] with the arm's own [`ArmSetup`]); `setup.arm` should
+    /// describe `arm`, and the simulated camera, head and glove stay those of the simulated
+    /// rig, so the rest of the set-up should describe that rig. The rest as
+    /// [`World::with_recorder`].
     pub fn with_setup(
         verified: Verified,
         setup: &Setup,
         classes: &[&str],
         config: &SimConfig,
         recorder: Box<dyn Recorder>,
+        arm: A,
     ) -> Result<Self, WorldError> {
         let mut layout = stream(config.seed, config.subject, 1);
         let (scene, _) = Scene::random(verified.catalog(), classes, &mut layout)?;
@@ -177,7 +196,6 @@ impl World {
             ..SimGloveConfig::default()
         });
         let hand = glove.contents();
-        let arm = SimArm::new(SimArmConfig::default());
         let session = setup.session(verified, arm, glove, recorder)?;
         let noise = config.noise;
         let mut head_rng = stream(config.seed, config.subject, 2);
@@ -203,9 +221,15 @@ impl World {
             rng: stream(config.seed, config.subject, 7),
             step: 0,
             glove_seen: 0,
-            arm_seen: 0,
+            events_seen: 0,
             narrator: Narrator::default(),
+            pacer: None,
         })
+    }
+
+    /// Calls `pacer` at the start of every step with the step's simulated time.
+    pub fn set_pacer(&mut self, pacer: Pacer) {
+        self.pacer = Some(pacer);
     }
 
     /// From the next step on, the depth camera also renders whole images in `mode` and
@@ -228,7 +252,7 @@ impl World {
     }
 
     /// The engine.
-    pub fn engine(&self) -> &Engine<SimArm, SimGlove> {
+    pub fn engine(&self) -> &Engine<A, SimGlove> {
         self.session.engine()
     }
 
@@ -299,6 +323,9 @@ impl World {
     ) -> Result<(), WorldError> {
         self.step += 1;
         let t = self.now_s();
+        if let Some(pacer) = &mut self.pacer {
+            pacer(t);
+        }
         let first_event = self.events.len();
         for dt in [STEP_S / 2.0, 0.0] {
             let pose = self.mocap.sample(t - dt, &self.head);
@@ -347,8 +374,8 @@ impl World {
     pub fn run_until(
         &mut self,
         max_s: f64,
-        mut gaze: impl FnMut(&World) -> Point3<Base>,
-        mut until: impl FnMut(&World, &[Event]) -> bool,
+        mut gaze: impl FnMut(&Self) -> Point3<Base>,
+        mut until: impl FnMut(&Self, &[Event]) -> bool,
         out: &mut dyn FnMut(Line),
     ) -> Result<bool, WorldError> {
         let end = self.now_s() + max_s;
@@ -363,8 +390,8 @@ impl World {
         Ok(false)
     }
 
-    /// The glove's and arm's new commands acted out on the objects; held objects follow the
-    /// palm.
+    /// The glove's new commands and the arm's new steps acted out on the objects; held
+    /// objects follow the palm.
     fn update_hand(&mut self, t: f64, out: &mut dyn FnMut(Line)) {
         let palm = self.palm();
         let glove: Vec<GloveCommand> = self.engine().glove().commands()[self.glove_seen..].to_vec();
@@ -373,15 +400,22 @@ impl World {
             match command {
                 GloveCommand::Close { .. } => self.close_hand(t, &palm, out),
                 GloveCommand::Open { .. } => self.open_hand(t, &palm, out),
+                GloveCommand::Hold { .. } => {}
             }
         }
-        let arm: Vec<ArmCommand> = self.engine().arm().inner().commands()[self.arm_seen..].to_vec();
-        self.arm_seen += arm.len();
-        for command in arm {
-            if let ArmCommand::RotateTool { rotation, .. } = command
-                && rotation.angle_rad > 0.0
-                && self.scene.things.iter().any(|th| th.held)
-            {
+        let rotations: Vec<f64> = self.events[self.events_seen..]
+            .iter()
+            .filter_map(|e| match &e.kind {
+                EventKind::StepStarted {
+                    primitive: Primitive::RotateTool { rotation, .. },
+                    ..
+                } => Some(rotation.angle_rad),
+                _ => None,
+            })
+            .collect();
+        self.events_seen = self.events.len();
+        for angle_rad in rotations {
+            if angle_rad > 0.0 && self.scene.things.iter().any(|th| th.held) {
                 self.hand_log.pours.push(palm);
                 if chance(&mut self.rng, self.noise.pour_slip_rate) {
                     self.slip_at_s = Some(t + 0.6);
@@ -496,13 +530,6 @@ impl World {
         let sd = self.noise.timing_sd_s;
         (0.4 + gaussian(&mut self.rng, sd)).max(0.15)
     }
-
-    /// True when the last events include a chosen transition.
-    pub fn chosen(events: &[Event]) -> bool {
-        events
-            .iter()
-            .any(|e| matches!(e.kind, EventKind::TransitionChosen { .. }))
-    }
 }
 
 /// The session of the simulated set-up (the simulated UR10, the rig, the observer and the
@@ -529,7 +556,10 @@ pub fn setup() -> Setup {
             min_m: 0.1,
             max_m: 5.0,
         },
-        head_pose: (&PoseLimits::default()).into(),
+        head_pose: HeadPoseSetup {
+            stop_plans_after_s: Some(PoseLimits::default().max_age_s),
+            ..(&PoseLimits::default()).into()
+        },
         observer: ObserverConfig::default(),
         grasp_calibration: grasp_calibration(),
         engine: (&EngineConfig::default()).into(),

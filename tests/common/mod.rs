@@ -2,6 +2,9 @@
 #![allow(dead_code)]
 
 pub mod assist;
+pub mod faults;
+pub mod fuzz;
+pub mod hostile;
 pub mod peers;
 pub mod recording;
 pub mod refusal;

@@ -101,6 +101,7 @@ pub fn config() -> EngineConfig {
         step_timeout_margin_s: 2.0,
         position_tolerance_m: 1e-3,
         angle_tolerance_rad: 1e-3,
+        glove_on_stop: Default::default(),
     }
 }
 
@@ -201,7 +202,19 @@ impl World {
 
     /// The paper's scene with a glove built from `glove`.
     pub fn paper_with(glove: SimGloveConfig) -> World {
-        let mut world = World::with_devices(assist(&catalog()), SimArmConfig::default(), glove);
+        World::paper_scene(glove, config())
+    }
+
+    /// The paper's scene with the engine's configuration changed by `change`.
+    pub fn paper_configured(change: impl FnOnce(&mut EngineConfig)) -> World {
+        let mut config = config();
+        change(&mut config);
+        World::paper_scene(SimGloveConfig::default(), config)
+    }
+
+    fn paper_scene(glove: SimGloveConfig, config: EngineConfig) -> World {
+        let mut world =
+            World::with_config(assist(&catalog()), config, SimArmConfig::default(), glove);
         world.place("cup", 1, Point3::new(0.7, 0.2, 0.05));
         world.place("bowl", 2, Point3::new(0.7, -0.2, 0.035));
         world.place("table", 3, Point3::new(0.5, 0.3, 0.0));
@@ -323,7 +336,7 @@ impl World {
                 }
                 self.hand.set(None);
             }
-            None => {}
+            Some(GloveCommand::Hold { .. }) | None => {}
         }
         for thing in self.things.iter_mut().filter(|t| t.held) {
             thing.at = palm;

@@ -10,7 +10,7 @@ use serde_json::{Value, json};
 
 use crate::engine::{
     ArmFault, ArmStatus, DeviceFault, Event, EventKind, FaultReason, GloveFault, GloveStatus,
-    IgnoreReason, Input, Pose, Primitive, StepFailure,
+    GloveStop, IgnoreReason, Input, Pose, Primitive, StepFailure, StopCause,
 };
 use crate::machine::{Machine, StateId, TransitionId, Trigger};
 use crate::perception::grasp::GloveReading;
@@ -39,6 +39,8 @@ pub fn kind_name(kind: &EventKind) -> &'static str {
         EventKind::Fault { .. } => "Fault",
         EventKind::Recovery { .. } => "Recovery",
         EventKind::StateReconciled { .. } => "StateReconciled",
+        EventKind::GloveStopped { .. } => "GloveStopped",
+        EventKind::GraspLostDuringPlan { .. } => "GraspLostDuringPlan",
         EventKind::Halted => "Halted",
         EventKind::Reset => "Reset",
     }
@@ -139,6 +141,16 @@ pub fn detail(kind: &EventKind, machine: &Machine) -> Value {
         EventKind::StateReconciled { from, to, observed } => json!({
             "from": name(*from), "to": name(*to), "observed": grasp_name(*observed),
         }),
+        EventKind::GloveStopped { how, cause } => json!({
+            "how": match how { GloveStop::Hold => "hold", GloveStop::Open => "open" },
+            "cause": match cause {
+                StopCause::EmergencyStop => "emergency_stop",
+                StopCause::Fault => "fault",
+            },
+        }),
+        EventKind::GraspLostDuringPlan { transition, index } => {
+            json!({ "transition": transition.0, "index": index })
+        }
         EventKind::Halted | EventKind::Reset => json!({}),
     }
 }
@@ -164,6 +176,7 @@ fn fault_detail(reason: &FaultReason, machine: &Machine) -> Value {
         }
         FaultReason::Arm(f) => json!({ "reason": "arm", "fault": arm_fault_name(*f) }),
         FaultReason::ArmDriver(_) => json!({ "reason": "arm_driver" }),
+        FaultReason::Glove(f) => json!({ "reason": "glove", "fault": glove_fault_name(*f) }),
         FaultReason::GloveContradicts { state, observed } => json!({
             "reason": "glove_contradicts", "state": name(*state), "observed": grasp_name(*observed),
         }),
@@ -227,13 +240,14 @@ fn device_fault_name(fault: &DeviceFault) -> &'static str {
 }
 
 /// Every arm fault with a name of its own on the wire (any other name is `Controller`).
-const ARM_FAULTS: [ArmFault; 6] = [
+const ARM_FAULTS: [ArmFault; 7] = [
     ArmFault::ProtectiveStop,
     ArmFault::EmergencyStop,
     ArmFault::JointLimit,
     ArmFault::JointSpeedLimit,
     ArmFault::Singularity,
     ArmFault::ConnectionLost,
+    ArmFault::Watchdog,
 ];
 
 /// An arm fault's name in `RobotState.arm_fault` and in an event's detail.
@@ -245,6 +259,7 @@ pub fn arm_fault_name(fault: ArmFault) -> &'static str {
         ArmFault::JointSpeedLimit => "JointSpeedLimit",
         ArmFault::Singularity => "Singularity",
         ArmFault::ConnectionLost => "ConnectionLost",
+        ArmFault::Watchdog => "Watchdog",
         ArmFault::Controller => "Controller",
     }
 }
