@@ -564,3 +564,64 @@ fn the_shipped_node_config_models_the_users_body() {
     assert_eq!(rounded(&node.planes), rounded(&sim.planes));
     assert_eq!(node.margins, sim.margins);
 }
+
+/// The session starts through the set-up, and nothing is taken before a fallible step: a
+/// camera info that makes no camera, then a recorder that cannot be made, are refused and
+/// the next camera info starts the node on the same devices.
+#[test]
+fn a_session_that_cannot_start_yet_loses_nothing() {
+    use std::cell::Cell;
+    use std::rc::Rc;
+    let calls = Rc::new(Cell::new(0));
+    let counted = calls.clone();
+    let factory: RecorderFactory<NoRecorder> = Box::new(move |_, _, _| {
+        counted.set(counted.get() + 1);
+        match counted.get() {
+            1 => Err("the disk is full".to_string()),
+            _ => Ok(NoRecorder),
+        }
+    });
+    let mut b = Bridge::new(config(), factory).unwrap();
+    let mut out = Vec::new();
+    let mut blind = camera_info();
+    blind.k[0] = 0.0;
+    b.on_camera_info(blind, &mut out);
+    b.on_camera_info(camera_info(), &mut out);
+    assert!(b.session().is_none());
+    b.on_camera_info(camera_info(), &mut out);
+    let said: Vec<(String, String)> = events(&out).into_iter().map(|e| (e.kind, e.text)).collect();
+    let kinds: Vec<&str> = said.iter().map(|(k, _)| k.as_str()).collect();
+    assert_eq!(
+        kinds,
+        ["InputRefused", "InputRefused", "Started"],
+        "{said:?}"
+    );
+    assert!(said[1].1.contains("the disk is full"), "{said:?}");
+    assert_eq!(
+        calls.get(),
+        2,
+        "the camera that makes no camera makes no recorder"
+    );
+    let engine = b.session().expect("the node runs").engine();
+    assert_eq!(engine.state(), engine.machine().initial);
+}
+
+/// The node's transforms are the set-up's: one unit-quaternion tolerance (1e-6), a quaternion
+/// within it normalised, one beyond it refused by its field.
+#[test]
+fn a_transform_is_read_with_the_set_ups_tolerance() {
+    use gazegrammar::session::setup::UNIT_TOLERANCE;
+    let unit = "rotation_xyzw: [0, 0, 0, 1]}";
+    let with = |w: f64| config_text().replace(unit, &format!("rotation_xyzw: [0, 0, 0, {w}]}}"));
+    assert!(config_text().contains(unit));
+    let near = NodeConfig::from_yaml(&with(1.0 + UNIT_TOLERANCE / 2.0), Path::new("c.yaml"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let q = near.rig.camera_to_head().unwrap().rotation();
+    assert!(
+        (q.into_inner().norm() - 1.0).abs() < 1e-15,
+        "normalised: {q:?}"
+    );
+    let err =
+        NodeConfig::from_yaml(&with(1.0 + 2.0 * UNIT_TOLERANCE), Path::new("c.yaml")).unwrap_err();
+    assert!(err.to_string().contains("rig.camera_to_head"), "{err}");
+}

@@ -96,7 +96,7 @@ pub use input::{Input, InputError};
 pub use motion::Motion;
 pub use plan::{Plan, PlanError, PlanStep, Primitive};
 pub use pose::Pose;
-pub use runner::{Engine, EngineError};
+pub use runner::{Engine, EngineError, EngineStart};
 pub use safety::{
     ArmState, KeepOut, Margins, Pace, PlaneRestricts, SafeArm, SafetyLimits, SafetyPlane,
     SafetyViolation,

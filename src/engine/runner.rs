@@ -90,15 +90,20 @@ pub struct Engine<A: Arm, G: Glove> {
     progress: Vec<Progress>,
 }
 
-impl<A: Arm, G: Glove> Engine<A, G> {
-    /// An engine in the verified machine's initial state, driving `arm` (behind the safety
-    /// layer built from `config.safety`) and `glove`.
-    pub fn new(
-        verified: Verified,
-        config: EngineConfig,
-        arm: A,
-        glove: G,
-    ) -> Result<Self, EngineError> {
+/// A verified machine and a configuration the engine accepts: everything [`Engine::new`]
+/// checks, checked before any device is handed over, so that a refusal loses no device.
+/// [`EngineStart::start`] cannot fail.
+#[derive(Clone, Debug)]
+pub struct EngineStart {
+    machine: Machine,
+    catalog: Catalog,
+    config: EngineConfig,
+}
+
+impl EngineStart {
+    /// Checks `config` and the machine (its initial state, every action in the catalogue,
+    /// no arm motion without an intent).
+    pub fn new(verified: Verified, config: EngineConfig) -> Result<Self, EngineError> {
         config.validate()?;
         let (machine, catalog) = verified.into_parts();
         if machine.states.get(machine.initial.0).is_none() {
@@ -122,13 +127,33 @@ impl<A: Arm, G: Glove> Engine<A, G> {
                 });
             }
         }
-        let arm = SafeArm::new(arm, config.safety.clone()).map_err(ConfigError::from)?;
+        Ok(EngineStart {
+            machine,
+            catalog,
+            config,
+        })
+    }
+
+    /// The catalogue the machine was verified against.
+    pub fn catalog(&self) -> &Catalog {
+        &self.catalog
+    }
+
+    /// The engine in the machine's initial state, driving `arm` (behind the safety layer
+    /// built from the checked `config.safety`) and `glove`.
+    pub fn start<A: Arm, G: Glove>(self, arm: A, glove: G) -> Engine<A, G> {
+        let EngineStart {
+            machine,
+            catalog,
+            config,
+        } = self;
+        let arm = SafeArm::with_valid_limits(arm, config.safety.clone());
         let executor = Executor::new(ExecutorConfig {
             step_timeout_margin_s: config.step_timeout_margin_s,
             position_tolerance_m: config.position_tolerance_m,
             angle_tolerance_rad: config.angle_tolerance_rad,
         });
-        Ok(Engine {
+        Engine {
             state: machine.initial,
             machine,
             catalog,
@@ -145,7 +170,21 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             glove_fault_reported: false,
             automatic_budget: AUTOMATIC_BUDGET,
             progress: Vec::new(),
-        })
+        }
+    }
+}
+
+impl<A: Arm, G: Glove> Engine<A, G> {
+    /// An engine in the verified machine's initial state, driving `arm` (behind the safety
+    /// layer built from `config.safety`) and `glove`. A refusal drops the devices: to keep
+    /// them, check with [`EngineStart::new`] first and [`EngineStart::start`] after.
+    pub fn new(
+        verified: Verified,
+        config: EngineConfig,
+        arm: A,
+        glove: G,
+    ) -> Result<Self, EngineError> {
+        Ok(EngineStart::new(verified, config)?.start(arm, glove))
     }
 
     /// The arm (without its safety layer) and the glove, ending the engine (to run another

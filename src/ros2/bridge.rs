@@ -10,18 +10,13 @@
 use std::collections::BTreeSet;
 
 use crate::catalog::Catalog;
-use crate::drivers::sim::{SimArm, SimArmConfig, SimGlove, SimGloveConfig};
-use crate::engine::{Arm, Engine, Event, EventKind, Glove, GloveStatus, Input};
+use crate::engine::{Arm, Event, EventKind, Glove, GloveStatus, Input};
 use crate::machine::{Machine, StateId, Verified};
 use crate::perception::camera::Method;
-use crate::perception::depth::DepthWindow;
-use crate::perception::detections::{DetectionFrame, LabelMap};
+use crate::perception::detections::DetectionFrame;
 use crate::perception::eyetracker::GazeSample;
 use crate::perception::frames::{Base, Point3};
-use crate::perception::gaze3d::GazeRig;
-use crate::perception::grasp_classifier::GraspClassifier;
-use crate::perception::head_pose::{HeadTrack, PoseLimits, PoseSample};
-use crate::perception::observer::Observer;
+use crate::perception::head_pose::{PoseLimits, PoseSample};
 use crate::ros2msg::convert::engine::{Devices, engine_event, robot_state};
 use crate::ros2msg::convert::perception::{gaze_point, observation};
 use crate::ros2msg::gazegrammar_msgs as gg;
@@ -31,7 +26,7 @@ use crate::ros2msg::std_msgs::Header;
 use crate::ros2msg::tf2_msgs::TFMessage;
 use crate::ros2msg::vision_msgs::Detection2DArray;
 use crate::ros2msg::visualization_msgs::MarkerArray;
-use crate::session::setup::{self, ArmKind, ArmSetup, GloveKind, Transform};
+use crate::session::setup::{self, ArmKind, ArmSetup, GloveKind, RigSetup, Transform};
 use crate::session::{NoRecorder, Record, Recorder, Session, Setup};
 
 use super::arm::TopicArmHandle;
@@ -71,26 +66,22 @@ pub enum Output {
 type NodeSession<R> = Session<NodeArm, NodeGlove, R>;
 
 /// Makes the session's recorder once the machine, catalogue and set-up (with the camera's
-/// gaze rig) are known.
-pub type RecorderFactory<R> = Box<dyn FnOnce(&Machine, &Catalog, &Setup) -> Result<R, String>>;
-
-/// The parts a session is built from once the camera is known.
-struct Parts<R> {
-    arm: NodeArm,
-    glove: NodeGlove,
-    recorder: R,
-}
+/// gaze rig) are known; called again at the next camera info when it fails.
+pub type RecorderFactory<R> = Box<dyn FnMut(&Machine, &Catalog, &Setup) -> Result<R, String>>;
 
 /// The node's logic.
 pub struct Bridge<R: Recorder = NoRecorder> {
     config: NodeConfig,
     /// The machine to run, until the session starts.
     verified: Option<Verified>,
-    parts: Option<Parts<RecorderFactory<R>>>,
+    /// The arm and the glove, until the session starts.
+    devices: Option<(NodeArm, NodeGlove)>,
+    recorder: RecorderFactory<R>,
     session: Option<NodeSession<R>>,
     glove: Option<TopicGloveHandle>,
     arm: Option<TopicArmHandle>,
-    rig: Option<GazeRig>,
+    /// The set-up the session was built from (a reload builds the next from it).
+    setup: Option<Setup>,
     pairing: Pairing,
     head: Option<PoseSample>,
     gate: Gate,
@@ -115,17 +106,14 @@ impl<R: Recorder> Bridge<R> {
         let gate = Gate::new(&config.staleness_ms, watched);
         let pairing = Pairing::new(config.depth.tolerance_ms, config.depth.wait_ms);
         Ok(Bridge {
-            parts: Some(Parts {
-                arm: devices.arm,
-                glove: devices.glove,
-                recorder,
-            }),
+            devices: Some((devices.arm, devices.glove)),
+            recorder,
             config,
             verified: Some(verified),
             session: None,
             glove: devices.glove_topics,
             arm: devices.arm_topics,
-            rig: None,
+            setup: None,
             pairing,
             head: None,
             gate,
@@ -199,37 +187,31 @@ impl<R: Recorder> Bridge<R> {
         self.pair(out);
     }
 
+    /// Builds the session through [`Setup::prepare`]: the machine, the devices and the
+    /// recorder factory are kept until every fallible step has passed, so that a refused
+    /// camera info (or a recorder that cannot be made) loses nothing and the next one tries
+    /// again.
     fn build_session(&mut self, info: &CameraInfo) -> Result<(), String> {
-        let rig = GazeRig {
-            camera: camera_model(info).map_err(|e| e.to_string())?,
-            method: Method::Pinhole,
-            camera_to_head: self
-                .config
-                .rig
-                .camera_to_head()
-                .map_err(|e| e.to_string())?,
-            world_to_base: self.config.rig.world_to_base().map_err(|e| e.to_string())?,
+        let (Some(verified), Some((arm, _))) = (&self.verified, &self.devices) else {
+            return Err("the node has no machine or devices; it cannot run".to_string());
         };
-        let (Some(verified), Some(parts)) = (self.verified.take(), self.parts.take()) else {
-            return Err("the recorder could not be made; the node cannot run".to_string());
-        };
-        let setup = self.setup(&rig, &parts.arm)?;
-        let recorder = (parts.recorder)(verified.machine(), verified.catalog(), &setup)
+        let setup = self.setup(info, arm)?;
+        let start = setup.prepare(verified.clone()).map_err(|e| e.to_string())?;
+        let recorder = (self.recorder)(verified.machine(), verified.catalog(), &setup)
             .map_err(|e| format!("recorder: {e}"))?;
-        let parts = Parts {
-            arm: parts.arm,
-            glove: parts.glove,
-            recorder,
+        let (Some((arm, glove)), Some(_)) = (self.devices.take(), self.verified.take()) else {
+            return Err("the node has no machine or devices; it cannot run".to_string());
         };
-        let session = self.session_from(verified, rig, parts)?;
-        self.session = Some(session);
-        self.rig = Some(rig);
+        self.session = Some(start.start(arm, glove, recorder));
+        self.setup = Some(setup);
         Ok(())
     }
 
-    /// The set-up the session is built from, as a recording stores it.
-    fn setup(&self, rig: &GazeRig, arm: &NodeArm) -> Result<Setup, String> {
+    /// The set-up the session is built from, as a recording stores it: the camera of `info`,
+    /// everything else from the node's configuration (its transforms as written).
+    fn setup(&self, info: &CameraInfo, arm: &NodeArm) -> Result<Setup, String> {
         let config = &self.config;
+        let camera = camera_model(info).map_err(|e| e.to_string())?;
         let (kind, initial_joints) = match arm {
             NodeArm::Sim(twin) => (ArmKind::Sim, Some(twin.joints())),
             NodeArm::Ur(_) => (ArmKind::Ur10, None),
@@ -238,7 +220,12 @@ impl<R: Recorder> Bridge<R> {
         Ok(Setup {
             version: setup::VERSION,
             source: "ros2".to_string(),
-            rig: rig.into(),
+            rig: RigSetup {
+                camera: (&camera).into(),
+                method: Method::Pinhole,
+                camera_to_head: config.rig.camera_to_head,
+                world_to_base: config.rig.world_to_base,
+            },
             depth: (&config.depth.window().map_err(|e| e.to_string())?).into(),
             head_pose: (&PoseLimits::default()).into(),
             observer: config.gaze,
@@ -254,34 +241,6 @@ impl<R: Recorder> Bridge<R> {
                 GloveDriver::Topics => GloveKind::Topics,
             },
         })
-    }
-
-    fn session_from(
-        &self,
-        verified: Verified,
-        rig: GazeRig,
-        parts: Parts<R>,
-    ) -> Result<NodeSession<R>, String> {
-        let engine = Engine::new(
-            verified,
-            self.config.engine.engine_config(),
-            parts.arm,
-            parts.glove,
-        )
-        .map_err(|e| format!("engine: {e}"))?;
-        let labels =
-            LabelMap::from_objects(&engine.catalog().objects).map_err(|e| e.to_string())?;
-        let observer = Observer::new(&self.config.gaze, labels).map_err(|e| e.to_string())?;
-        let window: DepthWindow = self.config.depth.window().map_err(|e| e.to_string())?;
-        Ok(Session::new(
-            observer,
-            rig,
-            HeadTrack::new(PoseLimits::default()),
-            window,
-            GraspClassifier::new(self.config.grasp_calibration),
-            engine,
-            parts.recorder,
-        ))
     }
 
     /// A depth image, kept by its stamp for the gaze samples.
@@ -631,26 +590,21 @@ impl<R: Recorder> Bridge<R> {
         }
     }
 
-    /// Runs `verified` on the devices of `session`, or keeps `session` if the engine would
-    /// refuse the new machine (tried first on throwaway twins).
+    /// Runs `verified` on the devices of `session` (through the set-up it was built from),
+    /// or keeps `session` if the set-up refuses the new machine (checked before the devices
+    /// leave the running session).
     fn swap(&mut self, session: NodeSession<R>, verified: Verified) -> Result<(), String> {
-        let trial = Engine::new(
-            verified.clone(),
-            self.config.engine.engine_config(),
-            SimArm::new(SimArmConfig::default()),
-            SimGlove::new(SimGloveConfig::default()),
-        )
-        .map_err(|e| format!("engine: {e}"))
-        .and_then(|_| {
-            LabelMap::from_objects(&verified.catalog().objects).map_err(|e| e.to_string())
-        });
-        let Some(rig) = self.rig else {
-            return Err("no gaze rig".to_string());
+        let start = match &self.setup {
+            Some(setup) => setup.prepare(verified.clone()).map_err(|e| e.to_string()),
+            None => Err("no set-up".to_string()),
         };
-        if let Err(e) = trial {
-            self.session = Some(session);
-            return Err(format!("{e}; the running grammar stays"));
-        }
+        let start = match start {
+            Ok(start) => start,
+            Err(e) => {
+                self.session = Some(session);
+                return Err(format!("{e}; the running grammar stays"));
+            }
+        };
         let (engine, mut recorder) = session.into_parts();
         if self.now_s.is_finite() {
             recorder.record(Record::GrammarReloaded {
@@ -660,16 +614,7 @@ impl<R: Recorder> Bridge<R> {
             });
         }
         let (arm, glove) = engine.into_devices();
-        let session = self.session_from(
-            verified,
-            rig,
-            Parts {
-                arm,
-                glove,
-                recorder,
-            },
-        )?;
-        self.session = Some(session);
+        self.session = Some(start.start(arm, glove, recorder));
         Ok(())
     }
 }

@@ -6,18 +6,17 @@ use std::collections::BTreeMap;
 use std::net::IpAddr;
 use std::path::Path;
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::Deserialize;
 use thiserror::Error;
 
 use crate::drivers::ur::arm::UrArmConfig;
 pub use crate::machine::GrammarFiles;
 use crate::perception::depth::{DepthError, DepthWindow};
-use crate::perception::frames::{Base, Camera, Frame, Head, Isometry, World};
+use crate::perception::frames::{Base, Camera, Head, Isometry, World};
 use crate::perception::grasp_classifier::GraspCalibration;
 use crate::perception::observer::{ConfigError as ObserverConfigError, ObserverConfig};
 use crate::perception::yaml::{YamlError, from_yaml};
-use crate::session::setup::EngineSetup;
+use crate::session::setup::{EngineSetup, SetupError, Transform};
 
 /// The whole node configuration.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -279,57 +278,24 @@ impl Default for FrameNames {
     }
 }
 
-/// A rigid transform as written in the file: a translation and a unit quaternion.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TransformConfig {
-    /// Translation, metres.
-    pub translation_m: [f64; 3],
-    /// Rotation as a unit quaternion `[x, y, z, w]`.
-    pub rotation_xyzw: [f64; 4],
-}
-
-impl TransformConfig {
-    /// The transform, if the numbers are finite and the quaternion is a unit one (within
-    /// 1e-6).
-    pub fn isometry<From: Frame, To: Frame>(
-        &self,
-        name: &'static str,
-    ) -> Result<Isometry<From, To>, ConfigError> {
-        let [x, y, z, w] = self.rotation_xyzw;
-        let q = Quaternion::new(w, x, y, z);
-        let finite = self.translation_m.iter().chain(&self.rotation_xyzw);
-        if !finite.clone().all(|v| v.is_finite()) || (q.norm() - 1.0).abs() > 1e-6 {
-            return Err(ConfigError::Invalid {
-                field: name,
-                reason: "needs finite numbers and a unit quaternion".to_string(),
-            });
-        }
-        Ok(Isometry::from_parts(
-            Vector3::from(self.translation_m),
-            UnitQuaternion::new_normalize(q),
-        ))
-    }
-}
-
 /// The fixed transforms of the set-up.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigConfig {
     /// The depth camera on the tracked head (camera → head).
-    pub camera_to_head: TransformConfig,
+    pub camera_to_head: Transform,
     /// The motion-capture world in the robot base (world → base).
-    pub world_to_base: TransformConfig,
+    pub world_to_base: Transform,
 }
 
 impl RigConfig {
     /// The camera → head transform.
-    pub fn camera_to_head(&self) -> Result<Isometry<Camera, Head>, ConfigError> {
+    pub fn camera_to_head(&self) -> Result<Isometry<Camera, Head>, SetupError> {
         self.camera_to_head.isometry("rig.camera_to_head")
     }
 
     /// The world → base transform.
-    pub fn world_to_base(&self) -> Result<Isometry<World, Base>, ConfigError> {
+    pub fn world_to_base(&self) -> Result<Isometry<World, Base>, SetupError> {
         self.world_to_base.isometry("rig.world_to_base")
     }
 }
@@ -545,6 +511,9 @@ pub enum ConfigError {
     /// The gaze section is out of range.
     #[error("`gaze`: {0}")]
     Gaze(#[from] ObserverConfigError),
+    /// A transform (or another part the node shares with a session's set-up) cannot be used.
+    #[error(transparent)]
+    Setup(#[from] SetupError),
 }
 
 impl NodeConfig {

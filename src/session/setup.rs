@@ -3,7 +3,8 @@
 //! A recording stores it (`setup.yaml`) so that a replay builds the session that ran, whoever
 //! ran it (the simulator, the ROS 2 node, another rig, a real UR10). Numbers are kept exactly:
 //! YAML writes every `f64` so that it reads back to the same bits, and rotations are used as
-//! written (checked to be unit quaternions, not normalised again).
+//! written when they are unit quaternions to rounding (a hand-written one within
+//! [`UNIT_TOLERANCE`] of unit is normalised).
 
 use std::path::{Path, PathBuf};
 
@@ -15,7 +16,7 @@ use super::safety_setup::{BodySetup, MarginsSetup, PlaneSetup, RotationSetup};
 use super::{Recorder, Session};
 use crate::drivers::sim::{SimArm, SimArmConfig};
 use crate::engine::{
-    Aabb, Arm, Engine, EngineConfig, Glove, GloveStop, KeepOut, Pose, SafetyLimits,
+    Aabb, Arm, EngineConfig, EngineStart, Glove, GloveStop, KeepOut, Pose, SafetyLimits,
 };
 use crate::machine::Verified;
 use crate::perception::camera::{CameraModel, Distortion, Intrinsics, Method};
@@ -29,6 +30,10 @@ use crate::perception::observer::{Observer, ObserverConfig};
 
 /// The document's version; a reader refuses others.
 pub const VERSION: u32 = 1;
+
+/// How far from 1 the norm of a written rotation quaternion may be (every transform of a
+/// set-up or a node configuration is read by [`Transform`]).
+pub const UNIT_TOLERANCE: f64 = 1e-6;
 
 /// Why a set-up cannot be read or used.
 #[derive(Debug, Error)]
@@ -344,6 +349,7 @@ impl Setup {
     }
 
     /// The session this set-up describes, running the verified machine on `arm` and `glove`.
+    /// A refusal drops the devices: to keep them, [`Setup::prepare`] first.
     pub fn session<A: Arm, G: Glove, R: Recorder>(
         &self,
         verified: Verified,
@@ -351,24 +357,61 @@ impl Setup {
         glove: G,
         recorder: R,
     ) -> Result<Session<A, G, R>, SetupError> {
-        let engine = Engine::new(verified, self.engine.engine_config(), arm, glove)
+        Ok(self.prepare(verified)?.start(arm, glove, recorder))
+    }
+
+    /// Everything [`Setup::session`] checks, checked before any device or recorder is handed
+    /// over; [`SessionStart::start`] then cannot fail.
+    pub fn prepare(&self, verified: Verified) -> Result<SessionStart, SetupError> {
+        let engine = EngineStart::new(verified, self.engine.engine_config())
             .map_err(|e| invalid("engine", e))?;
         let labels =
             LabelMap::from_objects(&engine.catalog().objects).map_err(|e| invalid("objects", e))?;
         let observer = Observer::new(&self.observer, labels).map_err(|e| invalid("observer", e))?;
-        let session = Session::new(
-            observer,
-            self.rig.gaze_rig()?,
-            HeadTrack::new(self.head_pose.limits()),
-            self.depth.window()?,
-            GraspClassifier::new(self.grasp_calibration),
+        Ok(SessionStart {
             engine,
+            observer,
+            rig: self.rig.gaze_rig()?,
+            head: HeadTrack::new(self.head_pose.limits()),
+            window: self.depth.window()?,
+            classifier: GraspClassifier::new(self.grasp_calibration),
+            stop_plans_after_s: self.head_pose.stop_plans_after_s,
+        })
+    }
+}
+
+/// A set-up checked against its machine ([`Setup::prepare`]), waiting for its devices.
+pub struct SessionStart {
+    engine: EngineStart,
+    observer: Observer,
+    rig: GazeRig,
+    head: HeadTrack,
+    window: DepthWindow,
+    classifier: GraspClassifier,
+    stop_plans_after_s: Option<f64>,
+}
+
+impl SessionStart {
+    /// The session, running on `arm` and `glove` and recording to `recorder`.
+    pub fn start<A: Arm, G: Glove, R: Recorder>(
+        self,
+        arm: A,
+        glove: G,
+        recorder: R,
+    ) -> Session<A, G, R> {
+        let session = Session::new(
+            self.observer,
+            self.rig,
+            self.head,
+            self.window,
+            self.classifier,
+            self.engine.start(arm, glove),
             recorder,
         );
-        Ok(match self.head_pose.stop_plans_after_s {
+        match self.stop_plans_after_s {
             Some(max_age_s) => session.stop_plans_without_head_pose(max_age_s),
             None => session,
-        })
+        }
     }
 }
 
@@ -406,7 +449,9 @@ impl Transform {
         }
     }
 
-    /// The translation and rotation, if finite and unit (within 1e-9; used as written).
+    /// The translation and rotation, if finite and unit within [`UNIT_TOLERANCE`]: used as
+    /// written when unit to rounding (so that a transform written from a unit quaternion
+    /// reads back to the same bits), normalised otherwise.
     fn parts(
         &self,
         field: &'static str,
@@ -414,13 +459,19 @@ impl Transform {
         let [x, y, z, w] = self.rotation_xyzw;
         let q = Quaternion::new(w, x, y, z);
         let finite = self.translation_m.iter().chain(&self.rotation_xyzw);
-        if !finite.clone().all(|v| v.is_finite()) || (q.norm() - 1.0).abs() > 1e-9 {
-            return Err(invalid(field, "needs finite numbers and a unit quaternion"));
+        let off = (q.norm() - 1.0).abs();
+        if !finite.clone().all(|v| v.is_finite()) || off > UNIT_TOLERANCE {
+            return Err(invalid(
+                field,
+                format!("needs finite numbers and a unit quaternion (within {UNIT_TOLERANCE})"),
+            ));
         }
-        Ok((
-            Vector3::from(self.translation_m),
-            UnitQuaternion::new_unchecked(q),
-        ))
+        let rotation = if off <= 4.0 * f64::EPSILON {
+            UnitQuaternion::new_unchecked(q)
+        } else {
+            UnitQuaternion::new_normalize(q)
+        };
+        Ok((Vector3::from(self.translation_m), rotation))
     }
 
     /// The isometry.
@@ -473,13 +524,19 @@ impl From<DistortionSetup> for Distortion {
     }
 }
 
+impl From<&CameraModel> for CameraSetup {
+    fn from(camera: &CameraModel) -> Self {
+        CameraSetup {
+            intrinsics: *camera.intrinsics(),
+            distortion: (*camera.distortion()).into(),
+        }
+    }
+}
+
 impl From<&GazeRig> for RigSetup {
     fn from(rig: &GazeRig) -> Self {
         RigSetup {
-            camera: CameraSetup {
-                intrinsics: *rig.camera.intrinsics(),
-                distortion: (*rig.camera.distortion()).into(),
-            },
+            camera: (&rig.camera).into(),
             method: rig.method,
             camera_to_head: Transform::of(&rig.camera_to_head),
             world_to_base: Transform::of(&rig.world_to_base),

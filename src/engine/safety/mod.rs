@@ -40,20 +40,25 @@ pub struct SafeArm<A> {
 
 impl<A: Arm> SafeArm<A> {
     /// Wraps `inner`; fails when the limits are invalid.
-    pub fn new(inner: A, mut limits: SafetyLimits) -> Result<Self, SafetyViolation> {
+    pub fn new(inner: A, limits: SafetyLimits) -> Result<Self, SafetyViolation> {
         limits.validate()?;
+        Ok(SafeArm::with_valid_limits(inner, limits))
+    }
+
+    /// [`SafeArm::new`] on limits already validated.
+    pub(crate) fn with_valid_limits(inner: A, mut limits: SafetyLimits) -> Self {
         let pose = inner.pose();
         limits.holding.get_or_insert(pose.rotation);
         let model = inner.model();
         let wrist = twist_rad(&limits.wrist_axis(), &limits.holding(), &pose.rotation);
-        Ok(SafeArm {
+        SafeArm {
             inner,
             limits,
             head: None,
             wrist: (wrist, pose),
             pace: None,
             model,
-        })
+        }
     }
 
     /// A new head pose (base frame); an older one than the newest is ignored.
