@@ -20,6 +20,8 @@ use gazegrammar::sim::depth::ImageMode;
 use gazegrammar::sim::world::setup;
 use gazegrammar::sim::{Line, Noise, SimConfig, Task, World};
 
+use super::shipped::Sources;
+
 /// Arguments of `gazegrammar demo`.
 #[derive(Args, Debug)]
 #[command(after_help = "Examples:\n  \
@@ -34,15 +36,8 @@ use gazegrammar::sim::{Line, Noise, SimConfig, Task, World};
     1 a task failed or the grammar fails verification, 2 the grammar or catalogue cannot be \
     read or parsed, or the recording not made.")]
 pub struct DemoArgs {
-    /// The grammar to run.
-    #[arg(long, default_value = "grammars/assist.grammar")]
-    grammar: PathBuf,
-    /// `objects.yaml`.
-    #[arg(long, default_value = "objects.yaml")]
-    objects: PathBuf,
-    /// The actions directory.
-    #[arg(long, default_value = "actions")]
-    actions: PathBuf,
+    #[command(flatten)]
+    sources: Sources,
     /// Seed of every random stream (same seed, same run).
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -108,7 +103,7 @@ enum TaskChoice {
 
 /// Runs the command.
 pub fn run(args: &DemoArgs) -> ExitCode {
-    let verified = match super::input::load_verified(&args.grammar, &args.objects, &args.actions) {
+    let verified = match args.sources.load_verified() {
         Ok(verified) => verified,
         Err(status) => return status,
     };
@@ -168,7 +163,7 @@ pub fn run(args: &DemoArgs) -> ExitCode {
     };
     let recorder = match super::record::create(
         &args.record,
-        [&args.grammar, &args.objects, &args.actions],
+        &args.sources,
         &settings,
         &verified,
         &session_setup,

@@ -11,6 +11,8 @@ use gazegrammar::machine::Verified;
 use gazegrammar::session::Recorder;
 use gazegrammar::sim::Noise;
 
+use super::shipped::Sources;
+
 /// Arguments of `gazegrammar eval`.
 #[derive(Args, Debug)]
 #[command(after_help = "Examples:\n  \
@@ -21,15 +23,8 @@ use gazegrammar::sim::Noise;
 pub struct EvalArgs {
     #[command(subcommand)]
     experiment: Experiment,
-    /// The grammar to run.
-    #[arg(long, global = true, default_value = "grammars/assist.grammar")]
-    grammar: PathBuf,
-    /// `objects.yaml`.
-    #[arg(long, global = true, default_value = "objects.yaml")]
-    objects: PathBuf,
-    /// The actions directory.
-    #[arg(long, global = true, default_value = "actions")]
-    actions: PathBuf,
+    #[command(flatten)]
+    sources: Sources,
     /// Seed of every random stream.
     #[arg(long, global = true, default_value_t = 1)]
     seed: u64,
@@ -82,7 +77,7 @@ enum Format {
 
 /// Runs the command.
 pub fn run(args: &EvalArgs) -> ExitCode {
-    let verified = match super::input::load_verified(&args.grammar, &args.objects, &args.actions) {
+    let verified = match args.sources.load_verified() {
         Ok(verified) => verified,
         Err(status) => return status,
     };
@@ -134,7 +129,7 @@ pub fn run(args: &EvalArgs) -> ExitCode {
                     }
                     let mut trials = TrialFiles {
                         dir,
-                        files: [&args.grammar, &args.objects, &args.actions],
+                        sources: &args.sources,
                         verified: &verified,
                         experiment: &experiment,
                         open: None,
@@ -202,7 +197,7 @@ fn json(value: &impl serde::Serialize) -> String {
 /// One MCAP file per trial, in `dir`.
 struct TrialFiles<'a> {
     dir: &'a Path,
-    files: [&'a Path; 3],
+    sources: &'a Sources,
     verified: &'a Verified,
     experiment: &'a tasks::TaskExperiment,
     open: Option<super::record::Shared>,
@@ -228,7 +223,7 @@ impl tasks::TrialRecorders for TrialFiles<'_> {
         let path = self.dir.join(name);
         let shared = super::record::create(
             &path,
-            self.files,
+            self.sources,
             &settings,
             self.verified,
             &gazegrammar::sim::world::setup(),

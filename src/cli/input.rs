@@ -9,7 +9,7 @@ use clap::Args;
 
 use gazegrammar::grammar::{Diagnostic, SourceFile, render};
 use gazegrammar::machine::load::{Compiled, compile_files};
-use gazegrammar::machine::{Acceptance, GrammarFiles, LoadError, Verified, load};
+use gazegrammar::machine::{GrammarFiles, LoadError, Verified};
 
 /// Where the catalogue is.
 #[derive(Args, Debug)]
@@ -82,17 +82,6 @@ pub fn compile(grammar: &Path, catalog: &CatalogArgs) -> Result<Compiled, u8> {
             eout!("{}", render::human_all(e.diagnostics()));
             status(&e)
         })
-}
-
-/// Loads and verifies `grammar` against `objects` and `actions`, as everything that runs a
-/// grammar must; a refused grammar is reported as `check` reports it ([`refused`]).
-pub fn load_verified(grammar: &Path, objects: &Path, actions: &Path) -> Result<Verified, ExitCode> {
-    let files = GrammarFiles {
-        grammar: grammar.to_path_buf(),
-        objects: objects.to_path_buf(),
-        actions: actions.to_path_buf(),
-    };
-    load(&files, &Acceptance::default()).map_err(|e| refused(&e))
 }
 
 /// Prints a grammar that cannot run as `check` prints it (every diagnostic, then the summary,

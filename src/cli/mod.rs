@@ -21,6 +21,7 @@ mod record;
 mod replay;
 #[cfg(feature = "ros2")]
 mod ros2;
+mod shipped;
 mod ursim;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.

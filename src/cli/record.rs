@@ -9,18 +9,20 @@ use std::path::Path;
 use std::rc::Rc;
 
 use gazegrammar::machine::Verified;
+use gazegrammar::record::McapRecorder;
 use gazegrammar::record::writer::create_file;
-use gazegrammar::record::{McapRecorder, Provenance};
 use gazegrammar::session::Setup;
+
+use super::shipped::Sources;
 
 /// The demo's recorder, shared so it can be finished after the run.
 pub type Shared = Rc<RefCell<McapRecorder<BufWriter<File>>>>;
 
 /// Opens the recording of a simulated session at `path`, storing the grammar, objects and
-/// actions files (`[grammar, objects, actions]`), the `settings` and the session's `setup`.
+/// actions files of `sources` (given or built in), the `settings` and the session's `setup`.
 pub fn create(
     path: &Path,
-    [grammar, objects, actions]: [&Path; 3],
+    sources: &Sources,
     settings: &[(&str, String)],
     verified: &Verified,
     setup: &Setup,
@@ -31,8 +33,7 @@ pub fn create(
         ("grammar".to_string(), machine.name.clone()),
     ]);
     metadata.extend(settings.iter().map(|(k, v)| (k.to_string(), v.clone())));
-    let provenance =
-        Provenance::read(grammar, objects, actions, metadata).map_err(|e| e.to_string())?;
+    let provenance = sources.provenance(metadata).map_err(|e| e.to_string())?;
     let recorder = create_file(
         path,
         machine,

@@ -143,15 +143,24 @@ pub fn load(files: &GrammarFiles, acceptance: &Acceptance) -> Result<Verified, L
 
 /// Reads the grammar and catalogue of `files` and compiles the grammar, without verifying.
 pub fn compile_files(files: &GrammarFiles) -> Result<Compiled, LoadError> {
-    let source = read(&files.grammar)?;
-    let ast = parse(&source).map_err(|d| unparsed(&source, d))?;
-    let catalog =
-        Catalog::load(&files.objects, &files.actions).map_err(|diagnostics| LoadError::Input {
-            grammar: files.grammar.clone(),
-            name: Some(ast.name.name.clone()),
-            diagnostics,
-        })?;
-    compiled(&source, &ast, catalog)
+    compile_with(&read(&files.grammar)?, || {
+        Catalog::load(&files.objects, &files.actions)
+    })
+}
+
+/// Parses `grammar`, then compiles it against the catalogue `catalog` makes (a catalogue that
+/// does not load is refused under the grammar's name, as [`compile_files`] refuses it).
+pub fn compile_with(
+    grammar: &SourceFile,
+    catalog: impl FnOnce() -> Result<Catalog, Vec<Diagnostic>>,
+) -> Result<Compiled, LoadError> {
+    let ast = parse(grammar).map_err(|d| unparsed(grammar, d))?;
+    let catalog = catalog().map_err(|diagnostics| LoadError::Input {
+        grammar: grammar.path().to_path_buf(),
+        name: Some(ast.name.name.clone()),
+        diagnostics,
+    })?;
+    compiled(grammar, &ast, catalog)
 }
 
 /// Reads a grammar file; an unreadable one is refused as [`load`] refuses it.

@@ -373,24 +373,46 @@ impl Provenance {
         actions: &std::path::Path,
         metadata: BTreeMap<String, String>,
     ) -> std::io::Result<Self> {
-        let text = |p: &std::path::Path| {
-            std::fs::read_to_string(p)
-                .map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", p.display())))
+        let mut provenance = Provenance {
+            files: Vec::new(),
+            metadata,
         };
-        let name = |prefix: &str, p: &std::path::Path| format!("{prefix}{}", p.display());
-        let mut files = vec![
-            (name(attachment::GRAMMAR, grammar), text(grammar)?),
-            (name(attachment::OBJECTS, objects), text(objects)?),
-        ];
+        provenance.push_file(attachment::GRAMMAR, grammar)?;
+        provenance.push_catalog(objects, actions)?;
+        Ok(provenance)
+    }
+
+    /// Adds the file at `path` as `<prefix><path>`.
+    pub fn push_file(&mut self, prefix: &str, path: &std::path::Path) -> std::io::Result<()> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", path.display())))?;
+        self.push_text(prefix, &path.display().to_string(), &text);
+        Ok(())
+    }
+
+    /// Adds `text` as `<prefix><name>` (a file built into the program, named as in the
+    /// repository).
+    pub fn push_text(&mut self, prefix: &str, name: &str, text: &str) {
+        self.files
+            .push((format!("{prefix}{name}"), text.to_string()));
+    }
+
+    /// Adds `objects` and every `*.yaml` of the `actions` directory (sorted).
+    pub fn push_catalog(
+        &mut self,
+        objects: &std::path::Path,
+        actions: &std::path::Path,
+    ) -> std::io::Result<()> {
+        self.push_file(attachment::OBJECTS, objects)?;
         let mut paths: Vec<_> = std::fs::read_dir(actions)?
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
             .collect();
         paths.sort();
         for p in paths {
-            files.push((name(attachment::ACTIONS, &p), text(&p)?));
+            self.push_file(attachment::ACTIONS, &p)?;
         }
-        Ok(Provenance { files, metadata })
+        Ok(())
     }
 }
 
