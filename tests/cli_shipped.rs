@@ -1,6 +1,7 @@
 //! `demo` and `eval` work from any folder: the shipped grammar and catalogue are built into
 //! the program (`src/cli/shipped.rs`), so `gazegrammar demo` in an empty folder runs the
-//! paper's tasks and writes its recording there, and the recording replays from there.
+//! paper's tasks and writes its recording there, and the recording replays from there;
+//! `check` and `graph` take the shipped catalogue for a grammar with none beside it.
 #![cfg(feature = "cli")]
 
 use std::path::Path;
@@ -26,9 +27,10 @@ fn said(o: &Output) -> String {
     )
 }
 
-/// An empty folder of its own under the test's target directory.
+/// An empty folder of its own outside the repository (so that no `objects.yaml` is found in
+/// it or above it).
 fn empty_folder(name: &str) -> std::path::PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("gazegrammar-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -93,4 +95,25 @@ fn every_shipped_action_is_built_in() {
         source.matches("include_str!(\"../../actions/").count(),
         found
     );
+}
+
+#[test]
+fn check_and_graph_take_the_shipped_catalogue_for_a_grammar_alone() {
+    let dir = empty_folder("shipped-check");
+    let shipped = std::fs::read_to_string(root().join("grammars/assist.grammar")).unwrap();
+    std::fs::write(dir.join("mine.grammar"), shipped).unwrap();
+    let check = run_in(&dir, &["check", "mine.grammar"]);
+    assert!(check.status.success(), "{}", said(&check));
+    let graph = run_in(&dir, &["graph", "mine.grammar"]);
+    assert!(graph.status.success(), "{}", said(&graph));
+    let dot = String::from_utf8_lossy(&graph.stdout);
+    assert!(dot.contains("digraph \"assist\" {"), "{}", said(&graph));
+    // A catalogue named on the command line wins, and is read as named.
+    let named = run_in(
+        &dir,
+        &["check", "mine.grammar", "--objects", "objects.yaml"],
+    );
+    assert_eq!(named.status.code(), Some(2), "{}", said(&named));
+    assert!(said(&named).contains("objects.yaml"), "{}", said(&named));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

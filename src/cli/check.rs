@@ -12,7 +12,7 @@ use serde_json::Value;
 
 use super::input::{CatalogArgs, Outcome};
 use gazegrammar::grammar;
-use gazegrammar::machine::{self, Acceptance, VerifyOptions, codes};
+use gazegrammar::machine::{Acceptance, VerifyOptions, codes};
 
 /// Arguments of `gazegrammar check`.
 #[derive(Args, Debug)]
@@ -83,8 +83,8 @@ pub fn run(args: CheckArgs) -> ExitCode {
     };
     let loaded = args
         .catalog
-        .files(&path)
-        .and_then(|files| machine::load(&files, &acceptance));
+        .compile(&path)
+        .and_then(|compiled| compiled.certify(&acceptance));
     let outcome = Outcome::of(&loaded.as_ref());
     let status: u8 = match &loaded {
         Ok(_) => 0,

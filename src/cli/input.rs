@@ -8,14 +8,14 @@ use std::process::ExitCode;
 use clap::Args;
 
 use gazegrammar::grammar::{Diagnostic, SourceFile, render};
-use gazegrammar::machine::load::{Compiled, compile_files};
+use gazegrammar::machine::load::{Compiled, compile_files, compile_with, read};
 use gazegrammar::machine::{GrammarFiles, LoadError, Verified};
 
 /// Where the catalogue is.
 #[derive(Args, Debug)]
 pub struct CatalogArgs {
     /// `objects.yaml` (default: found from the grammar's directory's parent, then the current
-    /// directory and its ancestors).
+    /// directory and its ancestors; else the shipped catalogue, built in).
     #[arg(long, value_name = "FILE")]
     objects: Option<PathBuf>,
     /// The actions directory (default: `actions/` beside `objects.yaml`).
@@ -24,12 +24,16 @@ pub struct CatalogArgs {
 }
 
 impl CatalogArgs {
-    /// `grammar` with the catalogue named by the flags, or found from the repository layout
-    /// beside it (see [`find_objects`]).
-    pub fn files(&self, grammar: &Path) -> Result<GrammarFiles, LoadError> {
-        let objects = match &self.objects {
-            Some(objects) => objects.clone(),
-            None => find_objects(grammar).ok_or_else(|| {
+    /// Reads and compiles `grammar` against the catalogue named by the flags, or found from
+    /// the repository layout beside it (see [`find_objects`]), or else the shipped one built
+    /// into the program (so that a grammar checks from any folder).
+    pub fn compile(&self, grammar: &Path) -> Result<Compiled, LoadError> {
+        let objects = match self.objects.clone().or_else(|| find_objects(grammar)) {
+            Some(objects) => objects,
+            None if self.actions.is_none() => {
+                return compile_with(&read(grammar)?, super::shipped::catalog);
+            }
+            None => {
                 let empty = SourceFile::new("objects.yaml", "");
                 let missing = Diagnostic::error(
                     "E029",
@@ -37,9 +41,9 @@ impl CatalogArgs {
                     "cannot find `objects.yaml` beside the grammar's directory or in the \
                      current directory or above",
                 )
-                .with_help("pass `--objects FILE` (and `--actions DIR`)");
-                LoadError::catalog(grammar, vec![missing])
-            })?,
+                .with_help("pass `--objects FILE` with `--actions DIR`");
+                return Err(LoadError::catalog(grammar, vec![missing]));
+            }
         };
         let actions = match &self.actions {
             Some(actions) => actions.clone(),
@@ -47,7 +51,7 @@ impl CatalogArgs {
                 .parent()
                 .map_or_else(|| PathBuf::from("actions"), |dir| dir.join("actions")),
         };
-        Ok(GrammarFiles {
+        compile_files(&GrammarFiles {
             grammar: grammar.to_path_buf(),
             objects,
             actions,
@@ -75,13 +79,10 @@ fn find_objects(grammar: &Path) -> Option<PathBuf> {
 /// prints the diagnostics on stderr and returns the exit status: 2 for syntax, catalogue or
 /// I/O errors, 1 for name errors.
 pub fn compile(grammar: &Path, catalog: &CatalogArgs) -> Result<Compiled, u8> {
-    catalog
-        .files(grammar)
-        .and_then(|files| compile_files(&files))
-        .map_err(|e| {
-            eout!("{}", render::human_all(e.diagnostics()));
-            status(&e)
-        })
+    catalog.compile(grammar).map_err(|e| {
+        eout!("{}", render::human_all(e.diagnostics()));
+        status(&e)
+    })
 }
 
 /// Prints a grammar that cannot run as `check` prints it (every diagnostic, then the summary,

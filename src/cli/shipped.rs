@@ -1,5 +1,6 @@
 //! The shipped grammar and catalogue, built into the program: what `demo` and `eval` run
-//! when no file is given, so that they work from any folder (as after `cargo install`).
+//! when no file is given, and the catalogue `check`, `graph` and `export` use when none is
+//! found beside the grammar, so that they work from any folder (as after `cargo install`).
 //! A file given on the command line wins: the grammar on its own, the catalogue as a whole
 //! (`--objects` alone takes the `actions/` beside it, as `check` does; `--actions` alone
 //! takes `objects.yaml` in the current folder).
@@ -9,7 +10,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 use gazegrammar::catalog::Catalog;
-use gazegrammar::grammar::SourceFile;
+use gazegrammar::grammar::{Diagnostic, SourceFile};
 use gazegrammar::machine::load::{LoadError, compile_with, read};
 use gazegrammar::machine::{Acceptance, Verified};
 use gazegrammar::record::Provenance;
@@ -52,6 +53,12 @@ pub const ACTIONS: [Shipped; 7] = [
         include_str!("../../actions/release.yaml"),
     ),
 ];
+
+/// The shipped catalogue, built from the files built in.
+pub fn catalog() -> Result<Catalog, Vec<Diagnostic>> {
+    let actions = ACTIONS.iter().map(|(n, t)| SourceFile::new(*n, *t));
+    Catalog::from_sources(SourceFile::new(OBJECTS.0, OBJECTS.1), actions.collect())
+}
 
 /// The grammar and catalogue a session runs: files given, or the shipped ones.
 #[derive(Args, Clone, Debug)]
@@ -99,10 +106,7 @@ impl Sources {
         };
         let catalog = || match self.catalog_files() {
             Some((objects, actions)) => Catalog::load(&objects, &actions),
-            None => {
-                let actions = ACTIONS.iter().map(|(n, t)| SourceFile::new(*n, *t));
-                Catalog::from_sources(SourceFile::new(OBJECTS.0, OBJECTS.1), actions.collect())
-            }
+            None => catalog(),
         };
         compile_with(&grammar, catalog)?.certify(&Acceptance::default())
     }
