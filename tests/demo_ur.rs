@@ -44,7 +44,7 @@ fn recorded_setup(path: &Path) -> Setup {
         if let Item::Attachment { name, data } = item.unwrap()
             && name == "setup.yaml"
         {
-            return Setup::from_yaml(std::str::from_utf8(&data).unwrap()).unwrap();
+            return Setup::from_yaml(std::str::from_utf8(&data).unwrap(), "setup.yaml").unwrap();
         }
     }
     panic!("no set-up in {}", path.display());

@@ -57,10 +57,10 @@ proptest! {
 fn the_seeds_are_valid() {
     ObserverConfig::from_yaml(hostile::OBSERVER_YAML, Path::new("observer.yaml")).unwrap();
     UserProfile::parse(hostile::PROFILE_YAML, "profile.yaml").unwrap();
-    Setup::from_yaml(&gazegrammar::sim::world::setup().to_yaml()).unwrap();
+    Setup::from_yaml(&gazegrammar::sim::world::setup().to_yaml(), "setup.yaml").unwrap();
     GraspCalibration::from_yaml(
-        "g",
         &hostile::shipped("tests/glove_data/grasp-calibration.yaml"),
+        "g",
     )
     .unwrap();
 }

@@ -9,7 +9,7 @@ use gazegrammar::perception::yaml::YamlError;
 
 fn calibration() -> GraspCalibration {
     let text = include_str!("glove_data/grasp-calibration.yaml");
-    GraspCalibration::from_yaml("grasp-calibration.yaml", text).unwrap()
+    GraspCalibration::from_yaml(text, "grasp-calibration.yaml").unwrap()
 }
 
 fn reading(tension: f64, voltage: f64, force: f64) -> GloveReading {
@@ -97,7 +97,7 @@ fn traces_classify_as_expected() {
 #[test]
 fn calibration_errors_name_file_line_and_column() {
     let err =
-        GraspCalibration::from_yaml("g.yaml", "closed_tension_n: 2.0\nclosed_voltage_v: [1]\n")
+        GraspCalibration::from_yaml("closed_tension_n: 2.0\nclosed_voltage_v: [1]\n", "g.yaml")
             .unwrap_err();
     match err {
         CalibrationError::Yaml(YamlError { path, line, .. }) => {
@@ -106,8 +106,8 @@ fn calibration_errors_name_file_line_and_column() {
         other => panic!("{other}"),
     }
     let err = GraspCalibration::from_yaml(
-        "g.yaml",
         "closed_tension_n: -1\nclosed_voltage_v: 1\nholding_force_n: 1\nhysteresis: 0.1\n",
+        "g.yaml",
     )
     .unwrap_err();
     assert!(matches!(

@@ -33,7 +33,7 @@ fn settle(
 fn closing_on_an_object_holds_it_and_closing_on_nothing_is_empty() {
     let sim = GloveSim::start("127.0.0.1:0".parse().unwrap()).unwrap();
     let calibration =
-        GraspCalibration::from_yaml("c", include_str!("glove_data/grasp-calibration.yaml"))
+        GraspCalibration::from_yaml(include_str!("glove_data/grasp-calibration.yaml"), "c")
             .unwrap();
     let mut classifier = GraspClassifier::new(calibration);
     let start = Instant::now();

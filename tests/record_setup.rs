@@ -291,7 +291,11 @@ fn the_demo_stores_the_simulators_set_up() {
 fn a_set_up_reads_back_to_the_same_bits() {
     for setup in [gazegrammar::sim::world::setup(), other_setup()] {
         let text = setup.to_yaml();
-        assert_eq!(Setup::from_yaml(&text).unwrap(), setup, "{text}");
+        assert_eq!(
+            Setup::from_yaml(&text, "setup.yaml").unwrap(),
+            setup,
+            "{text}"
+        );
     }
 }
 
@@ -519,7 +523,7 @@ proptest! {
         }
         // A set-up that loads is used; one that does not is an error naming it.
         let text = String::from_utf8_lossy(&bytes);
-        if Setup::from_yaml(&text).is_err() {
+        if Setup::from_yaml(&text, "setup.yaml").is_err() {
             let e = replay(with_setup(&bytes).as_slice(), None).unwrap_err();
             prop_assert!(e.to_string().starts_with("setup.yaml: "), "{}", e);
         }

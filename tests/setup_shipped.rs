@@ -82,19 +82,11 @@ fn a_broken_setup_file_names_its_file_line_and_column() {
     let error = Setup::read(&path).unwrap_err();
     let message = error.to_string();
     std::fs::remove_dir_all(&dir).unwrap();
-    let SetupError::File { path: named, error } = &error else {
-        panic!("not a file error: {message}");
+    let SetupError::Yaml(located) = &error else {
+        panic!("not a YAML error: {message}");
     };
-    assert_eq!(named, &path);
-    let SetupError::Yaml {
-        line: Some(found),
-        column: Some(_),
-        ..
-    } = **error
-    else {
-        panic!("no line and column: {message}");
-    };
-    assert_eq!(found, line, "{message}");
+    assert_eq!(located.path, path.display().to_string());
+    assert_eq!(located.line, line, "{message}");
     assert!(
         message.starts_with(&path.display().to_string()),
         "{message}"

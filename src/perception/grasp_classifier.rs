@@ -41,9 +41,9 @@ pub enum CalibrationError {
 }
 
 impl GraspCalibration {
-    /// Reads a calibration from YAML text; `file` names it in errors.
-    pub fn from_yaml(file: &str, text: &str) -> Result<Self, CalibrationError> {
-        let c: GraspCalibration = from_yaml(text, file)?;
+    /// Reads a calibration from YAML text; `name` names it in errors.
+    pub fn from_yaml(text: &str, name: &str) -> Result<Self, CalibrationError> {
+        let c: GraspCalibration = from_yaml(text, name)?;
         for (field, value) in [
             ("closed_tension_n", c.closed_tension_n),
             ("closed_voltage_v", c.closed_voltage_v),
@@ -51,7 +51,7 @@ impl GraspCalibration {
         ] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(CalibrationError::Range {
-                    file: file.to_string(),
+                    file: name.to_string(),
                     field,
                     value,
                 });
@@ -59,7 +59,7 @@ impl GraspCalibration {
         }
         if !(0.0..0.5).contains(&c.hysteresis) {
             return Err(CalibrationError::Range {
-                file: file.to_string(),
+                file: name.to_string(),
                 field: "hysteresis",
                 value: c.hysteresis,
             });

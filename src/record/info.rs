@@ -84,7 +84,7 @@ pub fn info<R: Read>(source: R) -> Info {
                     // The first grammar made the file; later ones are reloads.
                     info.grammar.get_or_insert_with(|| path.to_string());
                 } else if name == attachment::SETUP {
-                    match Setup::from_yaml(&String::from_utf8_lossy(&data)) {
+                    match Setup::from_yaml(&String::from_utf8_lossy(&data), attachment::SETUP) {
                         Ok(s) => info.setup = Some(s),
                         Err(e) => info.setup_error = Some(e.to_string()),
                     }

@@ -190,7 +190,7 @@ impl Sources {
         Ok(match (given, &self.setup) {
             (Some(s), _) => (s.clone(), format!("given ({})", s.source)),
             (None, Some(text)) => {
-                let s = Setup::from_yaml(text)?;
+                let s = Setup::from_yaml(text, super::attachment::SETUP)?;
                 let from = format!("recorded ({})", s.source);
                 (s, from)
             }

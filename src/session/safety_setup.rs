@@ -288,7 +288,7 @@ mod tests {
     fn the_sim_set_up_round_trips_with_its_safety_sections() {
         let setup = crate::sim::world::setup();
         assert!(setup.engine.body.is_some() && !setup.engine.planes.is_empty());
-        let back = Setup::from_yaml(&setup.to_yaml()).unwrap();
+        let back = Setup::from_yaml(&setup.to_yaml(), "setup.yaml").unwrap();
         assert_eq!(back, setup);
         assert_eq!(back.engine.engine_config(), setup.engine.engine_config());
     }
@@ -321,7 +321,7 @@ mod tests {
             !text.contains("margins") && !text.contains("max_tilt_rad"),
             "{text}"
         );
-        let read = Setup::from_yaml(&text).unwrap();
+        let read = Setup::from_yaml(&text, "setup.yaml").unwrap();
         let safety = read.engine.engine_config().safety;
         assert_eq!(safety.margins, crate::engine::Margins::DEFAULT);
         assert_eq!(

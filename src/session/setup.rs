@@ -27,6 +27,7 @@ use crate::perception::gaze3d::GazeRig;
 use crate::perception::grasp_classifier::{GraspCalibration, GraspClassifier};
 use crate::perception::head_pose::{HeadTrack, PoseLimits};
 use crate::perception::observer::{Observer, ObserverConfig};
+use crate::perception::yaml::{YamlError, from_yaml};
 
 /// The document's version; a reader refuses others.
 pub const VERSION: u32 = 1;
@@ -38,17 +39,10 @@ pub const UNIT_TOLERANCE: f64 = 1e-6;
 /// Why a set-up cannot be read or used.
 #[derive(Debug, Error)]
 pub enum SetupError {
-    /// The text is not YAML or does not fit the schema (the message ends with the line and
-    /// column, when the YAML parser knows them).
-    #[error("{message}")]
-    Yaml {
-        /// What is wrong, and where.
-        message: String,
-        /// The line, from 1.
-        line: Option<usize>,
-        /// The column, from 1.
-        column: Option<usize>,
-    },
+    /// The text is not YAML or does not fit the schema, at its file, line and column (as
+    /// every configuration file's YAML error).
+    #[error(transparent)]
+    Yaml(#[from] YamlError),
     /// The file cannot be read.
     #[error("cannot read {}: {source}", path.display())]
     Read {
@@ -57,7 +51,7 @@ pub enum SetupError {
         /// Why.
         source: std::io::Error,
     },
-    /// A set-up file that does not read (its path with what is wrong).
+    /// A set-up file whose version or values cannot be used (its path with what is wrong).
     #[error("{}: {error}", path.display())]
     File {
         /// The file.
@@ -312,15 +306,19 @@ impl Setup {
             path: path.to_path_buf(),
             source,
         })?;
-        Setup::from_yaml(&text).map_err(|error| SetupError::File {
-            path: path.to_path_buf(),
-            error: Box::new(error),
+        Setup::from_yaml(&text, &path.display().to_string()).map_err(|error| match error {
+            SetupError::Yaml(_) => error,
+            error => SetupError::File {
+                path: path.to_path_buf(),
+                error: Box::new(error),
+            },
         })
     }
 
-    /// Reads and checks a document: its version first, then the schema and every value.
-    pub fn from_yaml(text: &str) -> Result<Self, SetupError> {
-        let value: serde_yaml::Value = serde_yaml::from_str(text).map_err(yaml_error)?;
+    /// Reads and checks a document: its version first, then the schema and every value;
+    /// `name` names the text in errors (a file, or a recording's attachment).
+    pub fn from_yaml(text: &str, name: &str) -> Result<Self, SetupError> {
+        let value: serde_yaml::Value = from_yaml(text, name)?;
         let found = value
             .get("version")
             .and_then(serde_yaml::Value::as_u64)
@@ -329,7 +327,7 @@ impl Setup {
             return Err(SetupError::Version { found });
         }
         // From the text again, not the value, so that a schema error keeps its line and column.
-        let setup: Setup = serde_yaml::from_str(text).map_err(yaml_error)?;
+        let setup: Setup = from_yaml(text, name)?;
         setup.rig.gaze_rig()?;
         setup.depth.window()?;
         setup.arm.initial_tool()?;
@@ -412,15 +410,6 @@ impl SessionStart {
             Some(max_age_s) => session.stop_plans_without_head_pose(max_age_s),
             None => session,
         }
-    }
-}
-
-fn yaml_error(e: serde_yaml::Error) -> SetupError {
-    let location = e.location();
-    SetupError::Yaml {
-        message: e.to_string(),
-        line: location.as_ref().map(serde_yaml::Location::line),
-        column: location.as_ref().map(serde_yaml::Location::column),
     }
 }
 

@@ -41,7 +41,7 @@ pub fn root() -> &'static Path {
 pub fn calibration() -> GraspCalibration {
     let path = root().join("tests/glove_data/grasp-calibration.yaml");
     let text = std::fs::read_to_string(&path).unwrap();
-    GraspCalibration::from_yaml(&path.display().to_string(), &text).unwrap()
+    GraspCalibration::from_yaml(&text, &path.display().to_string()).unwrap()
 }
 
 pub fn catalog() -> Catalog {

@@ -11,8 +11,8 @@ use gazegrammar::session::Setup;
 pub fn check(text: &str) {
     let _ = ObserverConfig::from_yaml(text, Path::new("observer.yaml")).map_err(|e| e.to_string());
     let _ = UserProfile::parse(text, "profile.yaml").map_err(|e| e.to_string());
-    let _ = GraspCalibration::from_yaml("grasp-calibration.yaml", text).map_err(|e| e.to_string());
-    let _ = Setup::from_yaml(text).map_err(|e| e.to_string());
+    let _ = GraspCalibration::from_yaml(text, "grasp-calibration.yaml").map_err(|e| e.to_string());
+    let _ = Setup::from_yaml(text, "setup.yaml").map_err(|e| e.to_string());
     #[cfg(feature = "ros2")]
     {
         use gazegrammar::ros2::config::NodeConfig;
