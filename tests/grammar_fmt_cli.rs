@@ -91,3 +91,106 @@ fn help_shows_an_example() {
     assert_eq!(out.status.code(), Some(0));
     assert!(text(&out.stdout).contains("gazegrammar fmt --check grammars/*.grammar"));
 }
+
+/// A fresh folder under the target directory for one test's files.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("target/fmt-write")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("target is writable");
+    dir
+}
+
+fn fmt_in(dir: &std::path::Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gazegrammar"))
+        .current_dir(dir)
+        .arg("fmt")
+        .args(args)
+        .output()
+        .expect("gazegrammar runs")
+}
+
+#[test]
+fn write_rewrites_only_the_files_that_change_and_leaves_broken_ones_alone() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = scratch("three");
+    let messy = std::fs::read(root.join("tests/format/messy.grammar")).expect("corpus");
+    let canonical = std::fs::read(root.join("grammars/assist.grammar")).expect("corpus");
+    let broken = std::fs::read(root.join("tests/syntax/missing-to.grammar")).expect("corpus");
+    std::fs::write(dir.join("messy.grammar"), &messy).expect("write");
+    std::fs::write(dir.join("assist.grammar"), &canonical).expect("write");
+    std::fs::write(dir.join("broken.grammar"), &broken).expect("write");
+    // An old modification time shows whether a file was written at all.
+    let old = std::time::SystemTime::UNIX_EPOCH + std::time::Duration::from_secs(1_000_000_000);
+    for name in ["assist.grammar", "broken.grammar"] {
+        std::fs::File::options()
+            .write(true)
+            .open(dir.join(name))
+            .and_then(|f| f.set_modified(old))
+            .expect("set mtime");
+    }
+
+    let out = fmt_in(
+        &dir,
+        &["-w", "messy.grammar", "assist.grammar", "broken.grammar"],
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(out.stdout.is_empty());
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("messy.grammar: reformatted\n"), "{stderr}");
+    assert!(!stderr.contains("assist.grammar"), "{stderr}");
+    assert!(stderr.contains("error[E001]"), "{stderr}");
+    assert!(stderr.contains(" --> broken.grammar:6:28\n"), "{stderr}");
+
+    let expected = std::fs::read(root.join("tests/format/messy.formatted")).expect("corpus");
+    assert_eq!(
+        std::fs::read(dir.join("messy.grammar")).expect("read"),
+        expected
+    );
+    for (name, bytes) in [("assist.grammar", &canonical), ("broken.grammar", &broken)] {
+        let path = dir.join(name);
+        assert_eq!(&std::fs::read(&path).expect("read"), bytes, "{name}");
+        let modified = std::fs::metadata(&path).and_then(|m| m.modified());
+        assert_eq!(modified.expect("mtime"), old, "{name} was rewritten");
+    }
+    // Nothing left beside them (the temporary file was renamed over the grammar).
+    assert_eq!(std::fs::read_dir(&dir).expect("dir").count(), 3);
+
+    // A second run changes nothing.
+    let again = fmt_in(&dir, &["-w", "messy.grammar", "assist.grammar"]);
+    assert_eq!(again.status.code(), Some(0));
+    assert!(again.stderr.is_empty(), "{}", text(&again.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[cfg(unix)]
+#[test]
+fn write_keeps_the_permissions_and_rewrites_through_a_link() {
+    use std::os::unix::fs::PermissionsExt;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = scratch("link");
+    let real = dir.join("real.grammar");
+    std::fs::copy(root.join("tests/format/messy.grammar"), &real).expect("copy");
+    std::fs::set_permissions(&real, std::fs::Permissions::from_mode(0o640)).expect("chmod");
+    std::os::unix::fs::symlink("real.grammar", dir.join("link.grammar")).expect("symlink");
+
+    let out = fmt_in(&dir, &["-w", "link.grammar"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let link = std::fs::symlink_metadata(dir.join("link.grammar")).expect("link");
+    assert!(
+        link.file_type().is_symlink(),
+        "the link was replaced by a file"
+    );
+    let expected = std::fs::read(root.join("tests/format/messy.formatted")).expect("corpus");
+    assert_eq!(std::fs::read(&real).expect("read"), expected);
+    let mode = std::fs::metadata(&real).expect("meta").permissions().mode();
+    assert_eq!(mode & 0o777, 0o640);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn write_and_check_do_not_go_together() {
+    let out = fmt(&["-w", "--check", "grammars/assist.grammar"]);
+    assert_eq!(out.status.code(), Some(2));
+}

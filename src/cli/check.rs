@@ -1,8 +1,9 @@
-//! `gazegrammar check`: load a grammar and its catalogue through `machine::load` (parse,
-//! compile, verify); print the diagnostics (human on stderr, or one JSON object on stdout)
-//! and exit 0, 1 or 2.
+//! `gazegrammar check`: load each grammar and its catalogue through `machine::load` (parse,
+//! compile, verify); print the diagnostics (human on stderr, or one JSON object per grammar
+//! and line on stdout) and exit with the worst status, 0, 1 or 2; `--watch` checks again on
+//! every change; `--explain` says what a code means.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
@@ -11,6 +12,7 @@ use serde::Serialize;
 use serde_json::Value;
 
 use super::input::{CatalogArgs, Outcome};
+use super::watch;
 use gazegrammar::grammar;
 use gazegrammar::machine::{self, Acceptance, VerifyOptions, codes};
 
@@ -18,15 +20,17 @@ use gazegrammar::machine::{self, Acceptance, VerifyOptions, codes};
 #[derive(Args, Debug)]
 #[command(after_help = "Examples:\n  \
     gazegrammar check grammars/assist.grammar\n  \
+    gazegrammar check grammars/*.grammar --format json\n  \
+    gazegrammar check --watch my.grammar\n  \
     gazegrammar check grammars/kitchen.grammar --format json --deny-warnings\n  \
     gazegrammar check my.grammar --objects lab/objects.yaml --actions lab/actions --all-affordances\n  \
     gazegrammar check --explain E042\n\n\
-    Exit status: 0 verified, 1 verification errors (or warnings with --deny-warnings), \
-    2 syntax, catalogue or I/O errors.")]
+    Exit status (the worst of the grammars): 0 verified, 1 verification errors (or warnings \
+    with --deny-warnings), 2 syntax, catalogue or I/O errors.")]
 pub struct CheckArgs {
-    /// The grammar file to check.
-    #[arg(required_unless_present = "explain")]
-    grammar: Option<PathBuf>,
+    /// The grammar files to check, each against the catalogue found beside it (or given).
+    #[arg(required_unless_present = "explain", value_name = "GRAMMAR")]
+    grammars: Vec<PathBuf>,
     #[command(flatten)]
     catalog: CatalogArgs,
     /// Output format.
@@ -39,8 +43,12 @@ pub struct CheckArgs {
     #[arg(long)]
     all_affordances: bool,
     /// Print what a diagnostic code means and exit.
-    #[arg(long, value_name = "CODE")]
+    #[arg(long, value_name = "CODE", conflicts_with = "watch")]
     explain: Option<String>,
+    /// Check again whenever a grammar or its catalogue changes (until interrupted); human
+    /// output clears the screen first.
+    #[arg(long)]
+    watch: bool,
 }
 
 /// How diagnostics are printed.
@@ -48,7 +56,7 @@ pub struct CheckArgs {
 enum Format {
     /// Rendered with source snippets on stderr, then a one-line summary.
     Human,
-    /// One JSON object on stdout.
+    /// One JSON object per grammar, each on one line, on stdout.
     Json,
 }
 
@@ -72,9 +80,51 @@ pub fn run(args: CheckArgs) -> ExitCode {
     if let Some(code) = &args.explain {
         return explain(code);
     }
-    let Some(path) = args.grammar.clone() else {
-        return ExitCode::from(2);
-    };
+    if args.watch {
+        watch::forever(
+            || {
+                check_all(&args);
+            },
+            || watched(&args),
+            || {
+                if args.format == Format::Human {
+                    eout!("{CLEAR_SCREEN}");
+                }
+            },
+        );
+    }
+    ExitCode::from(check_all(&args))
+}
+
+/// Clears the terminal and its scroll-back and puts the cursor at the top left (ANSI).
+const CLEAR_SCREEN: &str = "\x1b[2J\x1b[3J\x1b[H";
+
+/// Checks every grammar in turn; the worst exit status.
+fn check_all(args: &CheckArgs) -> u8 {
+    args.grammars
+        .iter()
+        .map(|path| check_one(args, path))
+        .max()
+        .unwrap_or(0)
+}
+
+/// The files `--watch` looks at: each grammar, its `objects.yaml` and its actions folder.
+fn watched(args: &CheckArgs) -> Vec<PathBuf> {
+    let mut paths = Vec::new();
+    for grammar in &args.grammars {
+        paths.push(grammar.clone());
+        if let Ok(files) = args.catalog.files(grammar) {
+            paths.push(files.objects);
+            paths.push(files.actions);
+        }
+    }
+    paths.sort();
+    paths.dedup();
+    paths
+}
+
+/// Checks one grammar and prints what was found; its exit status.
+fn check_one(args: &CheckArgs, path: &Path) -> u8 {
     let acceptance = Acceptance {
         verify: VerifyOptions {
             all_affordances: args.all_affordances,
@@ -83,7 +133,7 @@ pub fn run(args: CheckArgs) -> ExitCode {
     };
     let loaded = args
         .catalog
-        .files(&path)
+        .files(path)
         .and_then(|files| machine::load(&files, &acceptance));
     let outcome = Outcome::of(&loaded.as_ref());
     let status: u8 = match &loaded {
@@ -109,12 +159,12 @@ pub fn run(args: CheckArgs) -> ExitCode {
                 Ok(text) => outln!("{text}"),
                 Err(e) => {
                     eoutln!("error: cannot write the JSON report: {e}");
-                    return ExitCode::from(2);
+                    return 2;
                 }
             }
         }
     }
-    ExitCode::from(status)
+    status
 }
 
 fn explain(code: &str) -> ExitCode {
@@ -131,7 +181,7 @@ fn explain(code: &str) -> ExitCode {
         }
         None => {
             eoutln!(
-                "error: `{code}` is not a verification code (E030-E099, W001-W099); see README.md"
+                "error: `{code}` is not a diagnostic code (E001-E099, W001-W099); see README.md"
             );
             ExitCode::from(2)
         }

@@ -22,6 +22,7 @@ mod replay;
 #[cfg(feature = "ros2")]
 mod ros2;
 mod ursim;
+mod watch;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
 #[derive(Parser, Debug)]

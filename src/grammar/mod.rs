@@ -7,6 +7,7 @@
 
 pub mod ast;
 mod build;
+pub mod codes;
 pub mod diagnostic;
 mod format;
 mod parser;
@@ -16,6 +17,7 @@ mod same;
 pub mod span;
 mod syntax_error;
 
+pub use codes::CodeInfo;
 pub use diagnostic::{
     Diagnostic, Label, MAX_PER_CODE, NOT_UTF8_HELP, READ_ERROR, SYNTAX_ERROR, Severity, TraceStep,
     limit_per_code,

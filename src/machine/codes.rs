@@ -1,7 +1,8 @@
 //! The machine layer's diagnostic codes (`E030`–`E099` errors, `W001`–`W099` warnings), each
-//! with a one-line explanation for `gazegrammar check --explain CODE` and the README table.
+//! with a one-line explanation for `gazegrammar check --explain CODE` and the README table;
+//! [`explain`] looks up any layer's code.
 
-use crate::grammar::Severity;
+pub use crate::grammar::CodeInfo;
 
 /// An unknown state name.
 pub const UNKNOWN_STATE: &str = "E030";
@@ -64,35 +65,12 @@ pub const OVERLAPPING_STATES: &str = "W004";
 /// A transition that fires on no stimulus of the domain in any of its source states.
 pub const DEAD_TRANSITION: &str = "W005";
 
-/// One entry of the code table.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct CodeInfo {
-    /// The code, e.g. `E042`.
-    pub code: &'static str,
-    /// Error or warning.
-    pub severity: Severity,
-    /// A short title.
-    pub title: &'static str,
-    /// One line on what it means and what to do.
-    pub explanation: &'static str,
-}
-
 const fn e(code: &'static str, title: &'static str, explanation: &'static str) -> CodeInfo {
-    CodeInfo {
-        code,
-        severity: Severity::Error,
-        title,
-        explanation,
-    }
+    CodeInfo::error(code, title, explanation)
 }
 
 const fn w(code: &'static str, title: &'static str, explanation: &'static str) -> CodeInfo {
-    CodeInfo {
-        code,
-        severity: Severity::Warning,
-        title,
-        explanation,
-    }
+    CodeInfo::warning(code, title, explanation)
 }
 
 /// Every code the machine layer emits, in order.
@@ -249,7 +227,16 @@ pub const CODES: &[CodeInfo] = &[
     ),
 ];
 
-/// The table entry of `code`, if the machine layer emits it.
+/// Every code of every layer, in order: the grammar's (`E001`, `E002`), the catalogue's
+/// (`E010`–`E029`) and the machine's.
+pub fn every_code() -> impl Iterator<Item = &'static CodeInfo> {
+    crate::grammar::codes::CODES
+        .iter()
+        .chain(crate::catalog::codes::CODES)
+        .chain(CODES)
+}
+
+/// The table entry of `code` (any layer's; case does not matter).
 pub fn explain(code: &str) -> Option<&'static CodeInfo> {
-    CODES.iter().find(|c| c.code.eq_ignore_ascii_case(code))
+    every_code().find(|c| c.code.eq_ignore_ascii_case(code))
 }
