@@ -4,6 +4,9 @@
 //! output (stderr, then the exit status) and JSON output (stdout, pretty-printed) must equal
 //! the `.human` and `.json` files beside it. Every machine-layer code has at least one case.
 //!
+//! `tests/diagnostics/negative/CODE-what.grammar` is the other side: a grammar close to one
+//! that reports `CODE`, which must not report it (snapshots beside it as well).
+//!
 //! A new case is a new file. `GAZEGRAMMAR_BLESS=1 cargo test --test check_diagnostics`
 //! writes the expected files from the current output (review the diff before committing).
 
@@ -13,6 +16,7 @@ use std::process::Command;
 use gazegrammar::machine::codes::CODES;
 
 const FOLDER: &str = "tests/diagnostics";
+const NEGATIVE: &str = "tests/diagnostics/negative";
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -24,11 +28,16 @@ fn bless() -> bool {
 
 /// The cases, sorted, as paths relative to the package root.
 fn cases() -> Vec<PathBuf> {
-    let mut cases: Vec<PathBuf> = std::fs::read_dir(root().join(FOLDER))
+    cases_in(FOLDER)
+}
+
+/// The `.grammar` files of `folder`, sorted, as paths relative to the package root.
+fn cases_in(folder: &str) -> Vec<PathBuf> {
+    let mut cases: Vec<PathBuf> = std::fs::read_dir(root().join(folder))
         .expect("the diagnostics corpus exists")
         .map(|entry| entry.expect("corpus entry").path())
         .filter(|path| path.extension().is_some_and(|e| e == "grammar"))
-        .map(|path| Path::new(FOLDER).join(path.file_name().expect("a file name")))
+        .map(|path| Path::new(folder).join(path.file_name().expect("a file name")))
         .collect();
     cases.sort();
     assert!(!cases.is_empty(), "the diagnostics corpus is empty");
@@ -82,8 +91,27 @@ fn expect_file(expected: &Path, actual: &str, failures: &mut Vec<String>) {
 
 #[test]
 fn every_case_reports_its_code_and_matches_its_snapshots() {
+    check_corpus(&cases(), true);
+}
+
+#[test]
+fn every_negative_case_does_not_report_its_code_and_matches_its_snapshots() {
+    let cases = cases_in(NEGATIVE);
+    for code in ["W020", "W021", "E070"] {
+        assert!(
+            cases.iter().any(|c| code_of(c) == code),
+            "no negative case for {code}"
+        );
+    }
+    check_corpus(&cases, false);
+}
+
+/// Runs every case in both formats against its snapshots; each reports its code when
+/// `reports` (else it must not).
+fn check_corpus(cases: &[PathBuf], reports: bool) {
     let mut failures = Vec::new();
-    for case in cases() {
+    for case in cases {
+        let case = case.clone();
         let code = code_of(&case);
         let (stdout, stderr, status) = check(&case, &[]);
         assert!(
@@ -125,10 +153,12 @@ fn every_case_reports_its_code_and_matches_its_snapshots() {
             .iter()
             .filter_map(|d| d["code"].as_str())
             .collect();
-        assert!(
+        assert_eq!(
             codes.contains(&code.as_str()),
-            "{}: expected {code}, got {codes:?}",
-            case.display()
+            reports,
+            "{}: expected {}{code}, got {codes:?}",
+            case.display(),
+            if reports { "" } else { "no " }
         );
         let errors = diagnostics.iter().any(|d| d["severity"] == "error");
         let denied = stdout.contains("\"warning\"") && check_denies_warnings(&case);

@@ -54,6 +54,8 @@ pub const WRIST_ROTATION: &str = "E052";
 pub const TOOL_POINT_SPEED: &str = "E053";
 /// A transition's actions together break a rotation limit.
 pub const PLAN_ROTATION: &str = "E054";
+/// A state whose open hand holds an object.
+pub const OPEN_HAND_HOLDS: &str = "E070";
 /// An intent at a catalogued class that a state neither handles nor ignores.
 pub const UNHANDLED_INTENT: &str = "W001";
 /// `grasp_lost` neither handled nor ignored in a state holding an object.
@@ -64,6 +66,10 @@ pub const UNUSED_KIND: &str = "W003";
 pub const OVERLAPPING_STATES: &str = "W004";
 /// A transition that fires on no stimulus of the domain in any of its source states.
 pub const DEAD_TRANSITION: &str = "W005";
+/// A property declared again.
+pub const REPEATED_PROPERTY: &str = "W020";
+/// A state listed twice in one `from`.
+pub const REPEATED_SOURCE: &str = "W021";
 
 const fn e(code: &'static str, title: &'static str, explanation: &'static str) -> CodeInfo {
     CodeInfo::error(code, title, explanation)
@@ -200,6 +206,11 @@ pub const CODES: &[CodeInfo] = &[
         "plan rotates too far",
         "a transition's actions together tilt the tool or wind the wrist beyond the default limits, though none does alone",
     ),
+    e(
+        OPEN_HAND_HOLDS,
+        "open hand holds",
+        "a state is declared `grip open` holding an object; the glove reads an open hand as holding nothing, so no observation matches it",
+    ),
     w(
         UNHANDLED_INTENT,
         "unhandled intent",
@@ -224,6 +235,16 @@ pub const CODES: &[CodeInfo] = &[
         DEAD_TRANSITION,
         "dead transition",
         "a transition fires on no stimulus of the domain in any of its source states (or its source is transient)",
+    ),
+    w(
+        REPEATED_PROPERTY,
+        "repeated property",
+        "a `property` says what an earlier one says (patterns compared by meaning); it is checked once, so one of them can go",
+    ),
+    w(
+        REPEATED_SOURCE,
+        "repeated source state",
+        "a state is listed more than once after `from` in one transition or `ignore`; perhaps another state was meant",
     ),
 ];
 

@@ -26,6 +26,7 @@ mod plan;
 mod plans;
 mod properties;
 mod reachability;
+mod repeats;
 pub mod rotation;
 mod verified;
 
@@ -106,6 +107,7 @@ pub fn verify(machine: &Machine, catalog: &Catalog, options: &VerifyOptions) -> 
     plans::check(&domain, &mut diagnostics);
     grasp_failure::check(&domain, &mut diagnostics);
     lints::check(&domain, &mut diagnostics);
+    repeats::check(machine, &mut diagnostics);
     rotation::check(machine, catalog, &mut diagnostics);
     let properties = properties::check(&domain, &space, &mut diagnostics);
     diagnostics.sort_by(|a, b| {
