@@ -97,7 +97,7 @@ fn every_case_reports_its_code_and_matches_its_snapshots() {
 #[test]
 fn every_negative_case_does_not_report_its_code_and_matches_its_snapshots() {
     let cases = cases_in(NEGATIVE);
-    for code in ["W020", "W021", "E070"] {
+    for code in ["W020", "W021", "E070", "E071"] {
         assert!(
             cases.iter().any(|c| code_of(c) == code),
             "no negative case for {code}"

@@ -194,3 +194,24 @@ fn write_and_check_do_not_go_together() {
     let out = fmt(&["-w", "--check", "grammars/assist.grammar"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn places_round_trip_and_place_stays_a_name() {
+    let dir = scratch("places");
+    let messy = "grammar p\nstate idle=grip open,holds nothing\ninitial idle\n\
+        on intent at any from idle to idle do reach( place   mouth ,approach_m=0 ), place, reach(place), place(place place)\n";
+    std::fs::write(dir.join("p.grammar"), messy).expect("write");
+    let out = fmt_in(&dir, &["p.grammar"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let formatted = text(&out.stdout);
+    assert!(
+        formatted.contains(
+            "do reach(place mouth, approach_m = 0), place, reach(place), place(place place)\n"
+        ),
+        "{formatted}"
+    );
+    std::fs::write(dir.join("q.grammar"), &formatted).expect("write");
+    let again = fmt_in(&dir, &["q.grammar"]);
+    assert_eq!(text(&again.stdout), formatted);
+    let _ = std::fs::remove_dir_all(&dir);
+}

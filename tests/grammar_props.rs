@@ -130,6 +130,7 @@ fn call() -> impl Strategy<Value = ActionCall> {
     let number = any::<f64>().prop_filter("finite", |v| v.is_finite());
     let arg = prop_oneof![
         ident().prop_map(Arg::Value),
+        ident().prop_map(Arg::Place),
         (ident(), number).prop_map(|(name, value)| Arg::Param {
             name,
             value,

@@ -137,10 +137,7 @@ fn an_elbow_that_would_hit_the_users_head_is_refused_with_the_link_named() {
 /// A world where the tool may come to the face: no keep-out boxes (the body model guards the
 /// user), a workspace that reaches the head.
 fn face_world() -> World {
-    let mut config = engine_world::config();
-    config.safety.keep_outs.clear();
-    config.safety.workspace = Aabb::new(Point3::new(-1.5, -1.5, 0.05), Point3::new(1.5, 1.5, 1.5));
-    World::assist_with(config)
+    World::assist_with(engine_world::face_config())
 }
 
 /// The user's mouth in the base frame (the face zone's centre).

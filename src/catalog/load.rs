@@ -4,14 +4,15 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use super::model::{Action, Catalog, Objects};
-use super::raw::{RawAction, RawObjects};
-use super::{actions, codes, names, objects, yaml};
+use super::model::{Action, Catalog, Objects, Place};
+use super::raw::{RawAction, RawObjects, RawPlaces};
+use super::{actions, codes, names, objects, places, yaml};
 use crate::grammar::{Diagnostic, NOT_UTF8_HELP, ReadError, SourceFile};
 
 impl Catalog {
-    /// Reads `objects` and every `*.yaml` file in `actions_dir` (sorted by name), then builds
-    /// the catalogue with [`Catalog::from_sources`]. Unreadable files are diagnostics too.
+    /// Reads `objects`, every `*.yaml` file in `actions_dir` (sorted by name) and, if there is
+    /// one, `places.yaml` beside `objects`, then builds the catalogue with
+    /// [`Catalog::from_sources`]. Unreadable files are diagnostics too.
     pub fn load(objects: &Path, actions_dir: &Path) -> Result<Catalog, Vec<Diagnostic>> {
         let mut diagnostics = Vec::new();
         let objects_file = match SourceFile::read(objects) {
@@ -34,6 +35,7 @@ impl Catalog {
             }
             Err(err) => diagnostics.push(unreadable(actions_dir, &ReadError::Io(err))),
         }
+        let places = places_beside(objects, &mut diagnostics);
         match objects_file {
             Some(file) if action_files.is_empty() => {
                 if let Err(more) = build_objects(&file) {
@@ -42,7 +44,7 @@ impl Catalog {
                 Err(diagnostics)
             }
             Some(file) => match Catalog::from_sources(file, action_files) {
-                Ok(catalog) if diagnostics.is_empty() => Ok(catalog),
+                Ok(catalog) if diagnostics.is_empty() => Ok(Catalog { places, ..catalog }),
                 Ok(_) => Err(diagnostics),
                 Err(more) => {
                     diagnostics.extend(more);
@@ -107,11 +109,34 @@ impl Catalog {
             Some(objects) if diagnostics.is_empty() => Ok(Catalog {
                 objects,
                 actions: built,
+                places: BTreeMap::new(),
             }),
             _ => Err(diagnostics),
         }
     }
 }
+
+/// The places of `places.yaml` beside `objects` (none when there is no such file); its
+/// mistakes go to `diagnostics`.
+fn places_beside(objects: &Path, diagnostics: &mut Vec<Diagnostic>) -> BTreeMap<String, Place> {
+    let path = objects.with_file_name(PLACES_FILE);
+    if !path.exists() {
+        return BTreeMap::new();
+    }
+    let built = SourceFile::read(&path)
+        .map_err(|err| vec![unreadable(&path, &err)])
+        .and_then(|file| {
+            let raw: RawPlaces = yaml::parse(&file)?;
+            places::build(&file, raw)
+        });
+    built.unwrap_or_else(|more| {
+        diagnostics.extend(more);
+        BTreeMap::new()
+    })
+}
+
+/// The places file's name, beside `objects.yaml`.
+pub const PLACES_FILE: &str = "places.yaml";
 
 /// The `*.yaml` files directly in `dir`, sorted.
 fn action_paths(dir: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {

@@ -296,6 +296,8 @@ pub struct Catalog {
     pub objects: Objects,
     /// `actions/*.yaml` by name.
     pub actions: BTreeMap<String, Action>,
+    /// `places.yaml` beside `objects.yaml` by name (none without the file).
+    pub places: BTreeMap<String, Place>,
 }
 
 impl Catalog {
@@ -303,4 +305,54 @@ impl Catalog {
     pub fn action(&self, name: &str) -> Option<&Action> {
         self.actions.get(name)
     }
+
+    /// The place called `name`.
+    pub fn place(&self, name: &str) -> Option<&Place> {
+        self.places.get(name)
+    }
+}
+
+/// A named target (`reach(place mouth)`), resolved to a point at run time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Place {
+    /// Its name.
+    pub name: String,
+    /// The frame it is fixed in.
+    pub frame: PlaceFrame,
+    /// Where it is in that frame, metres.
+    pub position_m: [f64; 3],
+    /// How the arm comes to it, if it says.
+    pub approach: Option<Approach>,
+    /// Its name in `places.yaml`.
+    pub span: Span,
+}
+
+impl Place {
+    /// Where the arm is sent, in the place's frame: the place itself, or short of it by the
+    /// approach distance, against the approach direction.
+    pub fn target_m(&self) -> [f64; 3] {
+        let p = self.position_m;
+        match &self.approach {
+            None => p,
+            Some(a) => std::array::from_fn(|i| p[i] - a.direction[i] * a.distance_m),
+        }
+    }
+}
+
+/// The frame a place is fixed in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlaceFrame {
+    /// The robot's base frame: fixed (a mat in front of the user).
+    Base,
+    /// The tracked head's frame (x right, y down, z forward): moves with the user (the mouth).
+    Head,
+}
+
+/// The last stretch to a place.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Approach {
+    /// The direction the arm moves in as it arrives, in the place's frame, unit length.
+    pub direction: [f64; 3],
+    /// How far short of the place the arm stops, metres.
+    pub distance_m: f64,
 }

@@ -481,3 +481,49 @@ pub(crate) enum RawHoldsChange {
     Nothing,
     Gazed,
 }
+
+// ---------------------------------------------------------------------------------------
+// places.yaml
+
+/// `places.yaml`: place name -> place, in file order.
+#[derive(Debug, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a mapping `places:` of names to places"
+)]
+pub(crate) struct RawPlaces {
+    #[serde(default)]
+    pub places: Ordered<RawPlace>,
+}
+
+/// One place.
+#[derive(Debug, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a place: `{ frame: base|head, position_m: [x, y, z], approach: ... }`"
+)]
+pub(crate) struct RawPlace {
+    pub frame: RawPlaceFrame,
+    pub position_m: [f64; 3],
+    #[serde(default)]
+    pub approach: Option<RawApproach>,
+}
+
+/// The frame a place is fixed in.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum RawPlaceFrame {
+    Base,
+    Head,
+}
+
+/// How the arm comes to a place.
+#[derive(Debug, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "an approach: `{ direction: [x, y, z], distance_m: D }`"
+)]
+pub(crate) struct RawApproach {
+    pub direction: [f64; 3],
+    pub distance_m: f64,
+}

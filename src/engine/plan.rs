@@ -8,9 +8,9 @@ use thiserror::Error;
 use super::arm::{AngularLimits, LinearLimits, ToolRotation};
 use super::config::EngineConfig;
 use super::pose::Pose;
-use crate::catalog::{Action, Catalog, Step, Value};
+use crate::catalog::{Action, Catalog, PlaceFrame, Step, Value};
 use crate::machine::{PlannedAction, PlannedArg, TransitionId};
-use crate::perception::frames::{Base, Point3};
+use crate::perception::frames::{Base, Head, Isometry, Point3};
 
 /// One driver call, with every value resolved.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,6 +92,15 @@ pub enum PlanError {
     /// The gazed target is NaN or infinite.
     #[error("the gazed target is not finite")]
     TargetNotFinite,
+    /// A place fixed to the head is named and the head is not tracked.
+    #[error("place `{place}` moves with the head, and no head pose is known")]
+    PlaceWithoutHead {
+        /// The place.
+        place: String,
+    },
+    /// The grammar names a place the catalogue lacks.
+    #[error("no place `{0}` in the catalogue")]
+    UnknownPlace(String),
     /// A step names an argument the call does not bind.
     #[error("action `{action}` has no argument `{argument}` bound")]
     UnboundArgument {
@@ -138,6 +147,8 @@ pub struct PlanContext<'a> {
     pub start: Pose,
     /// The gazed 3D target, if any.
     pub gaze: Option<Point3<Base>>,
+    /// The user's head in the base frame, if tracked (for places fixed to the head).
+    pub head: Option<Isometry<Head, Base>>,
     /// The tip of the held object relative to the TCP, tool frame, metres (the pivot of
     /// `arm.rotate_tool`).
     pub tip_m: Vector3<f64>,
@@ -156,7 +167,7 @@ pub fn build(
             .catalog
             .action(&call.name)
             .ok_or_else(|| PlanError::UnknownAction(call.name.clone()))?;
-        let bound = Bindings::new(action, call, ctx.gaze)?;
+        let bound = Bindings::new(action, call, ctx)?;
         for step in &action.steps {
             let planned = plan_step(index, step, &bound, pose, ctx)?;
             if let Primitive::MoveLinear { target, .. } | Primitive::RotateTool { target, .. } =
@@ -174,16 +185,16 @@ pub fn build(
 struct Bindings<'a> {
     action: &'a Action,
     call: &'a PlannedAction,
-    gaze: Option<Point3<Base>>,
+    ctx: &'a PlanContext<'a>,
 }
 
 impl<'a> Bindings<'a> {
     fn new(
         action: &'a Action,
         call: &'a PlannedAction,
-        gaze: Option<Point3<Base>>,
+        ctx: &'a PlanContext<'a>,
     ) -> Result<Self, PlanError> {
-        let bindings = Bindings { action, call, gaze };
+        let bindings = Bindings { action, call, ctx };
         for arg in &call.args {
             if let PlannedArg::Param { name, value } = arg {
                 bindings.check_range(name, *value)?;
@@ -250,23 +261,50 @@ impl<'a> Bindings<'a> {
             self.call
                 .args
                 .iter()
-                .filter(|a| matches!(a, PlannedArg::Gaze))
+                .filter(|a| !matches!(a, PlannedArg::Param { .. }))
                 .nth(i)
         });
         match bound {
             Some(PlannedArg::Gaze) => {
-                let gaze = self.gaze.ok_or_else(|| PlanError::TargetMissing {
+                let gaze = self.ctx.gaze.ok_or_else(|| PlanError::TargetMissing {
                     action: self.action.name.clone(),
                 })?;
                 gaze.is_finite()
                     .then_some(gaze)
                     .ok_or(PlanError::TargetNotFinite)
             }
+            Some(PlannedArg::Place(name)) => self.place(name),
             _ => Err(PlanError::UnboundArgument {
                 action: self.action.name.clone(),
                 argument: argument.to_string(),
             }),
         }
+    }
+}
+
+impl Bindings<'_> {
+    /// Where the arm is sent for the place called `name`, in the base frame now: its
+    /// approach point, through the head pose for a place fixed to the head.
+    fn place(&self, name: &str) -> Result<Point3<Base>, PlanError> {
+        let place = self
+            .ctx
+            .catalog
+            .place(name)
+            .ok_or_else(|| PlanError::UnknownPlace(name.to_string()))?;
+        let [x, y, z] = place.target_m();
+        let point = match place.frame {
+            PlaceFrame::Base => Point3::new(x, y, z),
+            PlaceFrame::Head => {
+                let head = self.ctx.head.ok_or_else(|| PlanError::PlaceWithoutHead {
+                    place: name.to_string(),
+                })?;
+                head.transform(&Point3::<Head>::new(x, y, z))
+            }
+        };
+        point
+            .is_finite()
+            .then_some(point)
+            .ok_or(PlanError::TargetNotFinite)
     }
 }
 

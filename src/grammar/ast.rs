@@ -236,6 +236,8 @@ pub struct ActionCall {
 pub enum Arg {
     /// A positional value by name, e.g. `gaze` (the gazed object's 3D target).
     Value(Ident),
+    /// `place NAME`: a named place from the catalogue's `places.yaml` (a positional value).
+    Place(Ident),
     /// A parameter override, `name = number` (in the parameter's unit).
     Param {
         /// The parameter's name.

@@ -408,15 +408,26 @@ impl Reader<'_, '_> {
         })
     }
 
-    /// `NAME = NUMBER` (a parameter) or `NAME` (a value).
+    /// `NAME = NUMBER` (a parameter), `NAME` (a value) or `place NAME`.
     fn arg(&mut self) -> Built<Arg> {
-        let (mut name, mut number) = (None, None);
+        let (mut name, mut number, mut place) = (None, None, None);
         while let Some(rule) = self.child() {
             match rule {
+                Rule::place_arg => {
+                    while let Some(inner) = self.child() {
+                        match inner {
+                            Rule::place_name => place = Some(self.ident()?),
+                            _ => self.skip()?,
+                        }
+                    }
+                }
                 Rule::arg_name => name = Some(self.ident()?),
                 Rule::number => number = Some(self.token()?),
                 _ => self.skip()?,
             }
+        }
+        if let Some(place) = place {
+            return Ok(Arg::Place(place));
         }
         let name = name.ok_or_else(|| self.malformed())?;
         Ok(match number {

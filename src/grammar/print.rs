@@ -135,6 +135,7 @@ fn call(call: &ActionCall) -> String {
         .iter()
         .map(|arg| match arg {
             Arg::Value(value) => value.name.clone(),
+            Arg::Place(place) => format!("place {}", place.name),
             Arg::Param { name, value, .. } => format!("{} = {}", name.name, number(*value)),
         })
         .collect();

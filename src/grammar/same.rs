@@ -105,6 +105,7 @@ impl Same for Arg {
     fn same(&self, other: &Self) -> bool {
         match (self, other) {
             (Arg::Value(a), Arg::Value(b)) => a.same(b),
+            (Arg::Place(a), Arg::Place(b)) => a.same(b),
             (
                 Arg::Param {
                     name: a, value: x, ..

@@ -56,6 +56,8 @@ pub const TOOL_POINT_SPEED: &str = "E053";
 pub const PLAN_ROTATION: &str = "E054";
 /// A state whose open hand holds an object.
 pub const OPEN_HAND_HOLDS: &str = "E070";
+/// A call names a place that `places.yaml` does not declare.
+pub const UNKNOWN_PLACE: &str = "E071";
 /// An intent at a catalogued class that a state neither handles nor ignores.
 pub const UNHANDLED_INTENT: &str = "W001";
 /// `grasp_lost` neither handled nor ignored in a state holding an object.
@@ -210,6 +212,11 @@ pub const CODES: &[CodeInfo] = &[
         OPEN_HAND_HOLDS,
         "open hand holds",
         "a state is declared `grip open` holding an object; the glove reads an open hand as holding nothing, so no observation matches it",
+    ),
+    e(
+        UNKNOWN_PLACE,
+        "unknown place",
+        "a call names a `place` that places.yaml (beside objects.yaml) does not declare; did-you-mean",
     ),
     w(
         UNHANDLED_INTENT,

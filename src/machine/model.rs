@@ -115,6 +115,8 @@ impl Guard {
 pub enum PlannedArg {
     /// The gazed object's 3D target (`gaze`).
     Gaze,
+    /// A place of the catalogue (`place mouth`), resolved when the plan is built.
+    Place(String),
     /// A parameter override in the parameter's unit.
     Param {
         /// Parameter name.

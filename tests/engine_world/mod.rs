@@ -105,6 +105,15 @@ pub fn config() -> EngineConfig {
     }
 }
 
+/// `config()` where the tool may come to the face: no keep-out boxes (the body model guards
+/// the user), a workspace that reaches the head.
+pub fn face_config() -> EngineConfig {
+    let mut config = config();
+    config.safety.keep_outs.clear();
+    config.safety.workspace = Aabb::new(Point3::new(-1.5, -1.5, 0.05), Point3::new(1.5, 1.5, 1.5));
+    config
+}
+
 /// The seated user's head at rest (the simulated user's, looking at the grid), base frame.
 pub fn head_pose() -> Isometry<Head, Base> {
     rig::head_at_rest()

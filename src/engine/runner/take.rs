@@ -141,6 +141,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             config: &self.config,
             start,
             gaze: gazed.and_then(|g| g.target),
+            head: self.arm.head_pose().map(|h| h.pose),
             tip_m: start.rotation.inverse() * tip_base,
         };
         let actions = self

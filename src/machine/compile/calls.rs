@@ -10,7 +10,7 @@ use crate::machine::model::{PlannedAction, PlannedArg};
 use super::names::{Names, unknown};
 
 /// The values a positional argument may name.
-const VALUES: [&str; 1] = ["gaze"];
+const VALUES: [&str; 1] = [crate::catalog::GAZE];
 
 /// The catalogued action called `ident`, or an unknown-action error.
 pub fn action<'c>(
@@ -67,6 +67,14 @@ pub fn call(
                             "the one value is `gaze` (the gazed 3D target); parameters are `name = number`",
                         ),
                     });
+                }
+            }
+            Arg::Place(place) => {
+                positional += 1;
+                if names.catalog.place(&place.name).is_some() {
+                    args.push(PlannedArg::Place(place.name.clone()));
+                } else {
+                    diags.push(unknown_place(place, names));
                 }
             }
             Arg::Param {
@@ -150,6 +158,31 @@ pub fn call(
         moves_arm: action.moves_arm(),
         span: call.span.clone(),
     })
+}
+
+/// A place that `places.yaml` does not declare (or there is no such file).
+fn unknown_place(place: &Ident, names: &Names) -> Diagnostic {
+    let places = &names.catalog.places;
+    let diag = Diagnostic::error(
+        codes::UNKNOWN_PLACE,
+        place.span.clone(),
+        format!("unknown place `{}`", place.name),
+    )
+    .with_primary_label("not in places.yaml");
+    match did_you_mean(&place.name, places.keys().map(String::as_str)) {
+        Some(help) => diag.with_help(help),
+        None if places.is_empty() => diag.with_help(
+            "places are declared in `places.yaml` beside `objects.yaml`, and there are none",
+        ),
+        None => diag.with_help(format!(
+            "the places: {}",
+            places
+                .keys()
+                .map(|p| format!("`{p}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+    }
 }
 
 fn bad(span: Span, message: String) -> Diagnostic {

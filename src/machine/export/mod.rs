@@ -65,6 +65,7 @@ pub fn actions_text(actions: &[PlannedAction]) -> String {
                 .iter()
                 .map(|arg| match arg {
                     PlannedArg::Gaze => "gaze".to_string(),
+                    PlannedArg::Place(place) => format!("place {place}"),
                     PlannedArg::Param { name, value } => format!("{name} = {value}"),
                 })
                 .collect();
