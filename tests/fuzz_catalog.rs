@@ -1,5 +1,5 @@
 //! Fuzz target: the YAML catalogue (`objects.yaml` and `actions/*.yaml` through
-//! `Catalog::from_sources`). Inputs: the shipped and test catalogue files mutated byte by
+//! `Catalog::from_sources`, `places.yaml` through `Catalog::with_places`). Inputs: the shipped and test catalogue files mutated byte by
 //! byte, large valid catalogues, invalid UTF-8, random bytes. No panic; every diagnostic is a
 //! catalogue code (E010–E029) with a span in its file, and so is every span of a catalogue
 //! that loads. `GAZEGRAMMAR_FUZZ_CASES` sets the case count.
@@ -50,11 +50,30 @@ fn actions() -> impl Strategy<Value = Vec<(String, Vec<u8>)>> {
     })
 }
 
+fn places() -> impl Strategy<Value = Vec<u8>> {
+    prop_oneof![
+        6 => fuzz::mutated(vec![hostile::shipped("places.yaml").into_bytes()]),
+        1 => fuzz::invalid_utf8(hostile::shipped("places.yaml")),
+        1 => fuzz::bytes(300),
+    ]
+}
+
 proptest! {
     #![proptest_config(fuzz::config(400))]
 
     #[test]
     fn any_catalogue(objects in objects(), actions in actions()) {
         checks::check(objects, actions);
+    }
+
+    #[test]
+    fn any_places_file(places in places()) {
+        static BASE: std::sync::OnceLock<gazegrammar::catalog::Catalog> = std::sync::OnceLock::new();
+        let base = BASE.get_or_init(|| {
+            let root = shared::root();
+            gazegrammar::catalog::Catalog::load(&root.join("objects.yaml"), &root.join("actions"))
+                .expect("the shipped catalogue loads")
+        });
+        checks::check_places(base, places);
     }
 }

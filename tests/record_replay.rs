@@ -11,7 +11,8 @@ use std::io::BufReader;
 use proptest::prelude::*;
 
 use common::recording::{
-    demo, gazegrammar, record_demo, record_with_stop, recorded_world, recorded_world_storing,
+    demo, gazegrammar, record_demo, record_demo_with, record_with_stop, recorded_world,
+    recorded_world_storing,
 };
 use common::refusal::{self, Case, POURS_A_FRUIT, assert_refused_as_check};
 use gazegrammar::grammar::SourceFile;
@@ -43,6 +44,35 @@ fn the_demo_replays_with_the_recorded_decisions() {
         info(BufReader::new(File::open(demo()).unwrap())).channels["/engine/event"].messages;
     assert!(recorded > 100);
     assert_eq!(report["matched"], recorded);
+}
+
+#[test]
+fn a_grammar_with_places_replays_from_the_places_the_file_stores() {
+    let path = record_demo_with(
+        &format!("drink-{}", std::process::id()),
+        1,
+        "pp",
+        &["--grammar", "grammars/drink.grammar"],
+    );
+    let report = info(BufReader::new(File::open(&path).unwrap()));
+    assert!(
+        report.attachments.contains_key("places/places.yaml"),
+        "{:?}",
+        report.attachments
+    );
+    // Replayed from anywhere: the grammar compiles against the stored places only.
+    let out = gazegrammar()
+        .current_dir(env!("CARGO_TARGET_TMPDIR"))
+        .arg("replay")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    std::fs::remove_file(&path).ok();
 }
 
 #[test]

@@ -116,6 +116,14 @@ impl Catalog {
     }
 }
 
+impl Catalog {
+    /// This catalogue with the places of `file`, a `places.yaml` (as a recording stores it).
+    pub fn with_places(self, file: &SourceFile) -> Result<Catalog, Vec<Diagnostic>> {
+        let places = build_places(file)?;
+        Ok(Catalog { places, ..self })
+    }
+}
+
 /// The places of `places.yaml` beside `objects` (none when there is no such file); its
 /// mistakes go to `diagnostics`.
 fn places_beside(objects: &Path, diagnostics: &mut Vec<Diagnostic>) -> BTreeMap<String, Place> {
@@ -125,14 +133,16 @@ fn places_beside(objects: &Path, diagnostics: &mut Vec<Diagnostic>) -> BTreeMap<
     }
     let built = SourceFile::read(&path)
         .map_err(|err| vec![unreadable(&path, &err)])
-        .and_then(|file| {
-            let raw: RawPlaces = yaml::parse(&file)?;
-            places::build(&file, raw)
-        });
+        .and_then(|file| build_places(&file));
     built.unwrap_or_else(|more| {
         diagnostics.extend(more);
         BTreeMap::new()
     })
+}
+
+fn build_places(file: &SourceFile) -> Result<BTreeMap<String, Place>, Vec<Diagnostic>> {
+    let raw: RawPlaces = yaml::parse(file)?;
+    places::build(file, raw)
 }
 
 /// The places file's name, beside `objects.yaml`.

@@ -20,5 +20,6 @@ mod steps;
 mod yaml;
 
 pub use actions::UNITS;
+pub use load::PLACES_FILE;
 pub use model::*;
 pub use places::GAZE;

@@ -18,7 +18,8 @@ pub use writer::{McapRecorder, Provenance, RecordError};
 /// The library string of our files (fixed, so that one session gives the same bytes).
 pub const LIBRARY: &str = concat!("gazegrammar ", env!("CARGO_PKG_VERSION"));
 
-/// Attachment name prefixes: the grammar, `objects.yaml` and the actions that made the file.
+/// Attachment name prefixes: the grammar, `objects.yaml`, the actions and the places that made
+/// the file.
 pub mod attachment {
     /// `grammar/<path>`.
     pub const GRAMMAR: &str = "grammar/";
@@ -26,6 +27,8 @@ pub mod attachment {
     pub const OBJECTS: &str = "objects/";
     /// `actions/<path>`.
     pub const ACTIONS: &str = "actions/";
+    /// `places/<path>`: the `places.yaml` beside `objects.yaml`, when there is one.
+    pub const PLACES: &str = "places/";
     /// The session's set-up ([`Setup`](crate::session::Setup) as YAML).
     pub const SETUP: &str = "setup.yaml";
     /// The name of the metadata record with the session's configuration.

@@ -138,12 +138,13 @@ pub struct ReplayReport {
     pub duration_s: f64,
 }
 
-/// The grammar, objects, actions and set-up stored in a recording.
+/// The grammar, objects, actions, places and set-up stored in a recording.
 #[derive(Clone, Debug, Default)]
 struct Sources {
     grammar: Option<SourceFile>,
     objects: Option<SourceFile>,
     actions: Vec<SourceFile>,
+    places: Option<SourceFile>,
     setup: Option<String>,
 }
 
@@ -160,6 +161,8 @@ impl Sources {
             self.objects = Some(file(path));
         } else if let Some(path) = name.strip_prefix(attachment::ACTIONS) {
             self.actions.push(file(path));
+        } else if let Some(path) = name.strip_prefix(attachment::PLACES) {
+            self.places = Some(file(path));
         } else if name == attachment::SETUP {
             self.setup = Some(text());
         }
@@ -171,7 +174,12 @@ impl Sources {
             .objects
             .clone()
             .ok_or(ReplayError::Missing("objects"))?;
-        Catalog::from_sources(objects, self.actions.clone()).map_err(|ds| {
+        let catalog = Catalog::from_sources(objects, self.actions.clone());
+        let catalog = match &self.places {
+            Some(places) => catalog.and_then(|c| c.with_places(places)),
+            None => catalog,
+        };
+        catalog.map_err(|ds| {
             let grammar = self
                 .grammar
                 .as_ref()

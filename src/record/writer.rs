@@ -365,8 +365,8 @@ impl<W: Write + Seek> Recorder for McapRecorder<W> {
 }
 
 impl Provenance {
-    /// The grammar, `objects.yaml` and every `*.yaml` of the actions directory (sorted), with
-    /// `metadata`.
+    /// The grammar, `objects.yaml`, every `*.yaml` of the actions directory (sorted) and the
+    /// `places.yaml` beside `objects.yaml` if there is one, with `metadata`.
     pub fn read(
         grammar: &std::path::Path,
         objects: &std::path::Path,
@@ -389,6 +389,10 @@ impl Provenance {
         paths.sort();
         for p in paths {
             files.push((name(attachment::ACTIONS, &p), text(&p)?));
+        }
+        let places = objects.with_file_name(crate::catalog::PLACES_FILE);
+        if places.exists() {
+            files.push((name(attachment::PLACES, &places), text(&places)?));
         }
         Ok(Provenance { files, metadata })
     }

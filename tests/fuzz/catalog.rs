@@ -63,3 +63,34 @@ pub fn check(objects: Vec<u8>, actions: Vec<(String, Vec<u8>)>) {
         }
     }
 }
+
+/// `places.yaml` through `Catalog::with_places` on the shipped catalogue: no panic; every
+/// diagnostic is a catalogue code with a span in the file; every place that loads has a
+/// finite position and, with an approach, a unit direction and a distance of 0 or more.
+pub fn check_places(base: &Catalog, places: Vec<u8>) {
+    let file = match source("places.yaml", places) {
+        Ok(file) => file,
+        Err(d) => {
+            render::human(&d);
+            return;
+        }
+    };
+    match base.clone().with_places(&file) {
+        Ok(catalog) => {
+            for place in catalog.places.values() {
+                assert!(place.span.end <= file.text().len());
+                assert!(place.position_m.iter().all(|c| c.is_finite()), "{place:?}");
+                if let Some(a) = place.approach {
+                    let norm = a.direction.iter().map(|c| c * c).sum::<f64>().sqrt();
+                    assert!((norm - 1.0).abs() < 1e-9, "{place:?}");
+                    assert!(a.distance_m >= 0.0, "{place:?}");
+                }
+                assert!(place.target_m().iter().all(|c| c.is_finite()), "{place:?}");
+            }
+        }
+        Err(diagnostics) => {
+            diagnostics.iter().for_each(placed);
+            render::human_all(&diagnostics);
+        }
+    }
+}
