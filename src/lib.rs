@@ -13,9 +13,14 @@
 //! 5. [`engine`] — run a machine on observations; executors; the safety layer.
 //! 6. [`drivers`] — arm and glove implementations.
 
+/// The `nalgebra` this crate's public types use (points, vectors, quaternions, isometries),
+/// so an embedder need not pin the same version.
+pub use nalgebra;
+
 pub mod catalog;
 pub mod drivers;
 pub mod engine;
+#[cfg(feature = "sim")]
 pub mod eval;
 pub mod grammar;
 pub mod machine;
@@ -27,6 +32,7 @@ pub mod ros2;
 #[cfg(feature = "ros2msg")]
 pub mod ros2msg;
 pub mod session;
+#[cfg(feature = "sim")]
 pub mod sim;
 #[cfg(feature = "ur")]
 pub mod ursim;

@@ -67,6 +67,7 @@ pub mod body;
 pub mod capsule;
 pub mod config;
 pub mod event;
+pub mod event_text;
 pub mod executor;
 pub mod face_pace;
 pub mod glove;
@@ -80,6 +81,7 @@ pub mod runner;
 pub mod safety;
 pub mod step;
 pub mod twin;
+pub mod violation;
 pub mod zone;
 
 pub use arm::{
