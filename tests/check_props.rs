@@ -64,7 +64,7 @@ fn check_all(text: &str) {
             let state = machine::StateId(s);
             assert_eq!(machine.state_code(state).len(), 1 + machine.bits.len());
             for stimulus in machine.stimuli(all_affordances) {
-                let _ = machine.fire(state, &stimulus);
+                let _ = machine.fire(state, machine::Flags::NONE, &stimulus);
             }
             let _ = machine.entry(state);
         }

@@ -11,6 +11,7 @@ use gazegrammar::engine::{
     ArmError, ArmFault, DeviceFault, EventKind, FaultReason, GloveFault, IgnoreReason, Input,
     PlanError, SafetyViolation, StepFailure, Unreachable,
 };
+use gazegrammar::machine::Flags;
 use gazegrammar::perception::frames::Point3;
 use gazegrammar::perception::grasp::GraspState;
 
@@ -184,6 +185,7 @@ fn closing_on_nothing_fires_the_failure_transition_and_releases() {
         .position(|k| {
             **k == EventKind::Entered {
                 state: world.state("empty"),
+                flags: Flags::NONE,
             }
         })
         .unwrap();

@@ -10,6 +10,7 @@ use gazegrammar::drivers::sim::ArmCommand;
 use gazegrammar::engine::{
     ArmFault, EventKind, Glove, GloveCommand, GloveStatus, GloveStop, Input, Primitive, StopCause,
 };
+use gazegrammar::machine::Flags;
 
 /// Picks the cup up (the state is `vessel`).
 fn holding_the_cup() -> World {
@@ -123,7 +124,8 @@ fn a_hand_closed_on_nothing_stops_the_lift() {
     assert_eq!(
         kinds[lost + 1],
         &EventKind::Entered {
-            state: world.state("vessel")
+            state: world.state("vessel"),
+            flags: Flags::NONE,
         }
     );
     assert!(matches!(kinds[lost + 2], EventKind::Recovery { .. }));

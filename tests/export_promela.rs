@@ -17,7 +17,7 @@ fn promela_of_the_paper_grammar() {
     let reached = model
         .markers
         .iter()
-        .filter(|m| matches!(m, Marker::Reached(_)))
+        .filter(|m| matches!(m, Marker::Reached(..)))
         .count();
     assert_eq!(reached, m.states.len());
     assert_eq!(model, to_promela(&m, &catalog, &PromelaOptions::default()));

@@ -5,7 +5,7 @@
 mod common;
 
 use gazegrammar::grammar::ast::{
-    ActionCall, Arg, EventKind, EventSpec, Grammar, Grip, Guard, GuardExpr, Holds, Ident,
+    ActionCall, Arg, EventKind, EventSpec, FlagDecl, Grammar, Grip, Guard, GuardExpr, Holds, Ident,
     IgnoreDecl, InitialDecl, Item, KindDecl, Literal, Pattern, PropertyDecl, PropertyKind,
     StateDecl, TransitionDecl,
 };
@@ -112,7 +112,10 @@ fn event() -> impl Strategy<Value = EventSpec> {
 }
 
 fn guard() -> impl Strategy<Value = Guard> {
-    let leaf = ident().prop_map(GuardExpr::Class);
+    let leaf = prop_oneof![
+        ident().prop_map(GuardExpr::Class),
+        ident().prop_map(GuardExpr::Flag)
+    ];
     leaf.prop_recursive(4, 24, 3, |inner| {
         prop_oneof![
             inner.clone().prop_map(|e| GuardExpr::Not(Box::new(e))),
@@ -164,14 +167,18 @@ fn item() -> impl Strategy<Value = Item> {
         states(),
         ident(),
         prop::collection::vec(call(), 0..3),
+        prop::collection::vec(ident(), 0..3),
+        prop::collection::vec(ident(), 0..3),
     )
-        .prop_map(|(event, guard, from, to, actions)| {
+        .prop_map(|(event, guard, from, to, actions, set, clear)| {
             Item::Transition(TransitionDecl {
                 event,
                 guard,
                 from,
                 to,
                 actions,
+                set,
+                clear,
                 span: nowhere(),
             })
         });
@@ -179,6 +186,17 @@ fn item() -> impl Strategy<Value = Item> {
         Item::Ignore(IgnoreDecl {
             event,
             guard,
+            from,
+            span: nowhere(),
+        })
+    });
+    let catch_all = states().prop_map(|from| {
+        Item::Ignore(IgnoreDecl {
+            event: EventSpec {
+                kind: EventKind::OtherIntent,
+                span: nowhere(),
+            },
+            guard: None,
             from,
             span: nowhere(),
         })
@@ -215,7 +233,12 @@ fn item() -> impl Strategy<Value = Item> {
         })),
         transition,
         ignore,
+        catch_all,
         property,
+        ident().prop_map(|name| Item::Flag(FlagDecl {
+            name,
+            span: nowhere()
+        })),
     ]
 }
 

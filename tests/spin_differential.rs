@@ -20,7 +20,10 @@ type Comparison = Result<Vec<(bool, bool)>, String>;
 /// The verdicts on one generated grammar.
 fn compare(seed: u64) -> Comparison {
     let size = 6 + (seed % 5) as usize * 5;
-    let options = Options::new(seed, size).with_violations(0.3);
+    // Three seeds in four declare flags (1 to 3), so SPIN decides grammars with task memory.
+    let options = Options::new(seed, size)
+        .with_violations(0.3)
+        .with_flags((seed % 4) as usize);
     let all_affordances = seed % 4 == 3;
     let g = generate(&options);
     let ast = grammar::parse(&g.grammar).map_err(|d| format!("{d:?}"))?;

@@ -21,11 +21,17 @@ const GRAMMARS: u64 = 300;
 fn verdicts_equal_brute_force_on_generated_grammars() {
     let mut violated = 0;
     let mut held = 0;
+    let mut flagged = 0;
     for seed in 0..GRAMMARS {
         let rate = [0.0, 0.15, 0.4][(seed % 3) as usize];
         let all = seed % 2 == 1;
         let transitions = 4 + (seed as usize * 7) % 70;
-        let g = generate(&Options::new(seed, transitions).with_violations(rate));
+        let flags = (seed % 4) as usize;
+        let g = generate(
+            &Options::new(seed, transitions)
+                .with_violations(rate)
+                .with_flags(flags),
+        );
         let ast = grammar::parse(&g.grammar).expect("generated grammars parse");
         let m = machine::compile(&ast, &g.catalog)
             .unwrap_or_else(|d| panic!("seed {seed}: generated grammar does not compile: {d:?}"));
@@ -37,7 +43,9 @@ fn verdicts_equal_brute_force_on_generated_grammars() {
             },
         );
         let r = Reference::new(&ast, &g.catalog);
-        let context = format!("seed {seed}, {transitions} transitions, rate {rate}, all {all}");
+        let context = format!(
+            "seed {seed}, {transitions} transitions, rate {rate}, all {all}, {flags} flags"
+        );
 
         assert_eq!(v.properties.len(), r.properties.len(), "{context}");
         for (p, verdict) in v.properties.iter().enumerate() {
@@ -57,7 +65,8 @@ fn verdicts_equal_brute_force_on_generated_grammars() {
         }
 
         let obs = r.observations(all);
-        let reachable: HashSet<usize> = r.distances(&obs).keys().map(|c| c.0).collect();
+        let distances = r.distances(&obs);
+        let reachable: HashSet<usize> = distances.keys().map(|c| c.0).collect();
         let unreachable: HashSet<String> = (0..r.states.len())
             .filter(|s| !reachable.contains(s))
             .map(|s| r.states[s].name.clone())
@@ -82,15 +91,33 @@ fn verdicts_equal_brute_force_on_generated_grammars() {
                 nondeterministic |= r.entries(s).len() > 1;
                 continue;
             }
-            for o in &obs {
-                let candidates = r.candidates(s, o);
-                nondeterministic |= candidates.len() > 1;
-                assert_eq!(
-                    m.fire(StateId(s), &o.stimulus(&g.catalog)),
-                    candidates.first().map(|&t| TransitionId(t)),
-                    "{context}: fire in {} on {o:?}",
-                    r.states[s].name
-                );
+            // The flags the state is reached with (none set for an unreachable state).
+            let mut valuations: Vec<_> = distances
+                .keys()
+                .filter(|c| c.0 == s)
+                .map(|c| c.2.clone())
+                .collect();
+            valuations.sort();
+            valuations.dedup();
+            if valuations.is_empty() {
+                valuations.push(Vec::new());
+            }
+            for flags in &valuations {
+                flagged += usize::from(!flags.is_empty());
+                for o in &obs {
+                    let candidates = r.candidates(s, o, flags);
+                    nondeterministic |= candidates.len() > 1;
+                    assert_eq!(
+                        m.fire(
+                            StateId(s),
+                            reference::machine_flags(&m, flags),
+                            &o.stimulus(&g.catalog)
+                        ),
+                        candidates.first().map(|&t| TransitionId(t)),
+                        "{context}: fire in {} with {flags:?} on {o:?}",
+                        r.states[s].name
+                    );
+                }
             }
         }
         let reported = v
@@ -100,9 +127,12 @@ fn verdicts_equal_brute_force_on_generated_grammars() {
         assert_eq!(reported, nondeterministic, "{context}: nondeterminism");
     }
     // The run must exercise both verdicts, or it compares nothing.
-    eprintln!("{GRAMMARS} grammars: {held} properties hold, {violated} violated");
+    eprintln!(
+        "{GRAMMARS} grammars: {held} properties hold, {violated} violated; {flagged} reached (state, flags) with a flag set"
+    );
     assert!(
         held > 100 && violated > 20,
         "held {held}, violated {violated}"
     );
+    assert!(flagged > 100, "flags were reached only {flagged} times");
 }

@@ -29,14 +29,14 @@ fn load(grammar: &str) -> (grammar::ast::Grammar, Catalog) {
 
 /// True when `target` can be reached from `conf` (breadth-first, by the reference).
 fn can_reach(r: &Reference, conf: Conf, target: usize, obs: &[Obs]) -> bool {
-    let mut seen = HashSet::from([conf]);
+    let mut seen = HashSet::from([conf.clone()]);
     let mut queue = VecDeque::from([conf]);
     while let Some(c) = queue.pop_front() {
         if c.0 == target {
             return true;
         }
         for (_, _, next) in r.successors(c, obs) {
-            if seen.insert(next) {
+            if seen.insert(next.clone()) {
                 queue.push_back(next);
             }
         }
@@ -50,11 +50,11 @@ fn run(grammar: &str, seed: u64, all_affordances: bool) {
     let r = Reference::new(&ast, &catalog);
     let obs = r.observations(all_affordances);
     let mut rng = Pcg64::seed_from_u64(seed);
-    let mut conf: Conf = (r.initial, None);
+    let mut conf: Conf = (r.initial, None, Vec::new());
     assert_eq!(machine.initial, StateId(r.initial));
     let mut fired = HashSet::new();
     for step in 0..STEPS {
-        let (state, held) = conf;
+        let (state, held, flags) = conf.clone();
         let grip = r.states[state].grip;
         let (cause, t) = if let Some(t) = r.entry(state) {
             assert_eq!(
@@ -66,12 +66,16 @@ fn run(grammar: &str, seed: u64, all_affordances: bool) {
         } else {
             assert_eq!(machine.entry(StateId(state)), None, "step {step}");
             let o = &obs[rng.random_range(0..obs.len())];
-            let candidates = r.candidates(state, o);
+            let candidates = r.candidates(state, o, &flags);
             assert!(
                 candidates.len() <= 1,
                 "step {step}: {o:?} fires {candidates:?}"
             );
-            let fire = machine.fire(StateId(state), &o.stimulus(&catalog));
+            let fire = machine.fire(
+                StateId(state),
+                reference::machine_flags(&machine, &flags),
+                &o.stimulus(&catalog),
+            );
             assert_eq!(
                 fire,
                 candidates.first().map(|&t| TransitionId(t)),
@@ -117,11 +121,11 @@ fn run(grammar: &str, seed: u64, all_affordances: bool) {
             r.state_matches(transition.to, end_grip, end_held),
             "step {step}: transition {t} does not land in its target"
         );
-        conf = (transition.to, end_held);
+        conf = (transition.to, end_held, r.flags_after(t, &flags));
         for property in &r.properties {
             if let RProperty::AlwaysReaches(target) = property {
                 assert!(
-                    can_reach(&r, conf, *target, &obs),
+                    can_reach(&r, conf.clone(), *target, &obs),
                     "step {step}: {conf:?} is a dead end"
                 );
             }

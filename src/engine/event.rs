@@ -8,7 +8,7 @@ use super::plan::{PlanError, Primitive};
 use super::safety::SafetyViolation;
 use crate::catalog::ClassId;
 use crate::grammar::span::Span;
-use crate::machine::{StateId, TransitionId};
+use crate::machine::{Flags, StateId, TransitionId};
 use crate::perception::grasp::GraspState;
 
 /// One event, at the time of the input that caused it.
@@ -75,17 +75,21 @@ pub enum EventKind {
         /// Index in the plan.
         index: usize,
     },
-    /// The plan finished; the machine is in `state`.
+    /// The plan finished; the machine is in `state` with `flags` set.
     PlanFinished {
         /// The transition it carried out.
         transition: TransitionId,
         /// The state now.
         state: StateId,
+        /// The flags set now (the transition's `set` and `clear` applied).
+        flags: Flags,
     },
-    /// The machine entered a state.
+    /// The machine entered a state, or its flags changed.
     Entered {
         /// The state.
         state: StateId,
+        /// The flags set.
+        flags: Flags,
     },
     /// An intent was seen and nothing was done.
     IntentIgnored {

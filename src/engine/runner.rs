@@ -18,7 +18,7 @@ use super::safety::SafeArm;
 use super::step;
 use crate::catalog::{Catalog, ClassId};
 use crate::grammar::span::Span;
-use crate::machine::{Machine, StateId, TransitionId, Trigger, Verified};
+use crate::machine::{Flags, Machine, StateId, TransitionId, Trigger, Verified};
 use crate::perception::Observation;
 use crate::perception::grasp::GraspState;
 
@@ -79,6 +79,10 @@ pub struct Engine<A: Arm, G: Glove> {
     glove: G,
     executor: Executor,
     state: StateId,
+    /// The task memory: the flags set.
+    flags: Flags,
+    /// The flags the last `Entered` or `PlanFinished` event reported.
+    reported_flags: Flags,
     held: Option<ClassId>,
     mode: Mode,
     last_time_s: f64,
@@ -136,6 +140,8 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             arm,
             glove,
             executor,
+            flags: Flags::NONE,
+            reported_flags: Flags::NONE,
             held: None,
             mode: Mode::Ready,
             last_time_s: f64::NEG_INFINITY,
@@ -157,6 +163,11 @@ impl<A: Arm, G: Glove> Engine<A, G> {
     /// The current state (while a plan runs: the state it started from).
     pub fn state(&self) -> StateId {
         self.state
+    }
+
+    /// The flags set (the task memory; while a plan runs: those it started with).
+    pub fn flags(&self) -> Flags {
+        self.flags
     }
 
     /// The machine.
@@ -278,7 +289,8 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             return;
         }
         let Some(gazed) = o.gazed else { return };
-        match step::choose(&self.machine, self.state, &step::intent_stimulus(&gazed)) {
+        let stimulus = step::intent_stimulus(&gazed);
+        match step::choose(&self.machine, self.state, self.flags, &stimulus) {
             Ok(t) => self.take(now, t, Some(&gazed), events),
             Err(reason) => Self::push(events, now, EventKind::IntentIgnored { reason }),
         }
@@ -287,9 +299,11 @@ impl<A: Arm, G: Glove> Engine<A, G> {
     /// Enters `state`: runs its entry transition at once, or else (with `check_glove`) checks
     /// the last glove reading against it.
     fn enter(&mut self, now: f64, state: StateId, check_glove: bool, events: &mut Vec<Event>) {
-        if state != self.state {
+        if state != self.state || self.flags != self.reported_flags {
             self.state = state;
-            Self::push(events, now, EventKind::Entered { state });
+            self.reported_flags = self.flags;
+            let flags = self.flags;
+            Self::push(events, now, EventKind::Entered { state, flags });
         }
         if !step::holds_object(&self.machine.states[state.0]) {
             self.held = None;
@@ -356,12 +370,15 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             Progress::PlanFinished => {
                 self.mode = Mode::Ready;
                 self.apply_changes(transition, gazed);
+                self.apply_flags(transition);
+                self.reported_flags = self.flags;
                 Self::push(
                     events,
                     now,
                     EventKind::PlanFinished {
                         transition,
                         state: to,
+                        flags: self.flags,
                     },
                 );
                 self.enter(now, to, true, events);

@@ -8,7 +8,7 @@ use super::event::IgnoreReason;
 use super::plan::{Plan, Primitive};
 use crate::catalog::{AffordanceSet, ObjectClass, Shape};
 use crate::grammar::ast::Grip;
-use crate::machine::{Held, Machine, State, StateId, Stimulus, TransitionId};
+use crate::machine::{Flags, Held, Machine, State, StateId, Stimulus, TransitionId};
 use crate::perception::GazedObject;
 use crate::perception::grasp::GraspState;
 
@@ -20,17 +20,18 @@ pub fn intent_stimulus(gazed: &GazedObject) -> Stimulus {
     }
 }
 
-/// The transition an intent fires in `state`, or why none does.
+/// The transition an intent fires in `state` with `flags` set, or why none does.
 pub fn choose(
     machine: &Machine,
     state: StateId,
+    flags: Flags,
     stimulus: &Stimulus,
 ) -> Result<TransitionId, IgnoreReason> {
     machine
-        .fire(state, stimulus)
+        .fire(state, flags, stimulus)
         .ok_or_else(|| IgnoreReason::NoTransition {
             state,
-            declared: machine.is_ignored(state, stimulus),
+            declared: machine.is_ignored(state, flags, stimulus),
         })
 }
 

@@ -51,6 +51,8 @@ pub enum Item {
     Ignore(IgnoreDecl),
     /// `property never ...` / `property always ...`
     Property(PropertyDecl),
+    /// `flag NAME`: task memory, clear at the start.
+    Flag(FlagDecl),
 }
 
 impl Item {
@@ -63,6 +65,7 @@ impl Item {
             Item::Transition(d) => &d.span,
             Item::Ignore(d) => &d.span,
             Item::Property(d) => &d.span,
+            Item::Flag(d) => &d.span,
         }
     }
 }
@@ -105,6 +108,16 @@ pub enum Holds {
 pub struct InitialDecl {
     /// The initial state's name.
     pub state: Ident,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// `flag NAME`: a named piece of task memory ("the fruit is in the bowl"), clear when the
+/// machine starts, set and cleared by transitions, tested in conditions.
+#[derive(Clone, Debug)]
+pub struct FlagDecl {
+    /// The flag's name.
+    pub name: Ident,
     /// The whole declaration.
     pub span: Span,
 }
@@ -165,9 +178,12 @@ pub enum EventKind {
     ActionFailed,
     /// `entry`: fires at once when the source state is entered (an automatic transition).
     Entry,
+    /// `any other intent` (only after `ignore`): every intent that no transition of the
+    /// state handles.
+    OtherIntent,
 }
 
-/// `when GUARD`: a condition on the gazed object's class.
+/// `when GUARD`: a condition on the gazed object's class and the flags.
 #[derive(Clone, Debug)]
 pub struct Guard {
     /// The condition.
@@ -176,11 +192,14 @@ pub struct Guard {
     pub span: Span,
 }
 
-/// A boolean condition over the gazed object's class (a finite domain, so decidable).
+/// A boolean condition over the gazed object's class and the flags (a finite domain, so
+/// decidable).
 #[derive(Clone, Debug)]
 pub enum GuardExpr {
     /// `class NAME`: the gazed object is of this class from `objects.yaml`.
     Class(Ident),
+    /// `NAME`: the flag is set.
+    Flag(Ident),
     /// `not E`
     Not(Box<GuardExpr>),
     /// `E and E and ...`
@@ -202,6 +221,10 @@ pub struct TransitionDecl {
     pub to: Ident,
     /// Actions run in order when it fires.
     pub actions: Vec<ActionCall>,
+    /// Flags set when it completes (`set F, ...`).
+    pub set: Vec<Ident>,
+    /// Flags cleared when it completes (`clear F, ...`).
+    pub clear: Vec<Ident>,
     /// The whole declaration.
     pub span: Span,
 }

@@ -12,9 +12,9 @@ use pest::Token;
 use pest::iterators::{Pairs, Tokens};
 
 use super::ast::{
-    ActionCall, Arg, Comment, EventKind, EventSpec, Grammar, Grip, Guard, GuardExpr, Holds, Ident,
-    IgnoreDecl, InitialDecl, Item, KindDecl, Literal, Pattern, PropertyDecl, PropertyKind,
-    StateDecl, TransitionDecl,
+    ActionCall, Arg, Comment, EventKind, EventSpec, FlagDecl, Grammar, Grip, Guard, GuardExpr,
+    Holds, Ident, IgnoreDecl, InitialDecl, Item, KindDecl, Literal, Pattern, PropertyDecl,
+    PropertyKind, StateDecl, TransitionDecl,
 };
 use super::diagnostic::{Diagnostic, SYNTAX_ERROR};
 use super::parser::{GrammarParser, MAX_GUARD_DEPTH, Rule};
@@ -157,6 +157,7 @@ impl Reader<'_, '_> {
             Rule::kind => Item::Kind(self.kind(start)?),
             Rule::initial => Item::Initial(self.initial(start)?),
             Rule::property => Item::Property(self.property(start)?),
+            Rule::flag => Item::Flag(self.flag(start)?),
             _ => return Err(self.malformed()),
         };
         self.close()?;
@@ -215,6 +216,32 @@ impl Reader<'_, '_> {
         })
     }
 
+    fn flag(&mut self, start: usize) -> Built<FlagDecl> {
+        let mut name = None;
+        while let Some(rule) = self.child() {
+            match rule {
+                Rule::flag_name => name = Some(self.ident()?),
+                _ => self.skip()?,
+            }
+        }
+        Ok(FlagDecl {
+            name: name.ok_or_else(|| self.malformed())?,
+            span: self.since(start),
+        })
+    }
+
+    /// `set F, ...` or `clear F, ...`: the flag names.
+    fn flags(&mut self) -> Built<Vec<Ident>> {
+        let mut flags = Vec::new();
+        while let Some(rule) = self.child() {
+            match rule {
+                Rule::flag_name => flags.push(self.ident()?),
+                _ => self.skip()?,
+            }
+        }
+        Ok(flags)
+    }
+
     fn kind(&mut self, start: usize) -> Built<KindDecl> {
         let (mut name, mut pattern) = (None, None);
         while let Some(rule) = self.child() {
@@ -245,9 +272,11 @@ impl Reader<'_, '_> {
 
     fn transition(&mut self, start: usize) -> Built<TransitionDecl> {
         let (mut event, mut guard, mut from, mut to) = (None, None, Vec::new(), None);
-        let mut actions = Vec::new();
+        let (mut actions, mut set, mut clear) = (Vec::new(), Vec::new(), Vec::new());
         while let Some(rule) = self.child() {
             match rule {
+                Rule::sets => set = self.flags()?,
+                Rule::clears => clear = self.flags()?,
                 Rule::event => event = Some(self.event()?),
                 Rule::guard => guard = Some(self.guard()?),
                 Rule::sources => from = self.sources()?,
@@ -269,6 +298,8 @@ impl Reader<'_, '_> {
             from,
             to: to.ok_or_else(|| self.malformed())?,
             actions,
+            set,
+            clear,
             span: self.since(start),
         })
     }
@@ -278,6 +309,14 @@ impl Reader<'_, '_> {
         while let Some(rule) = self.child() {
             match rule {
                 Rule::event => event = Some(self.event()?),
+                Rule::other_intent => {
+                    let start = self.start;
+                    self.skip()?;
+                    event = Some(EventSpec {
+                        kind: EventKind::OtherIntent,
+                        span: self.since(start),
+                    });
+                }
                 Rule::guard => guard = Some(self.guard()?),
                 Rule::sources => from = self.sources()?,
                 _ => self.skip()?,
@@ -372,6 +411,7 @@ impl Reader<'_, '_> {
             match child {
                 Rule::gor | Rule::gand | Rule::gnot => parts.push(self.condition(child)?),
                 Rule::class_name => parts.push(GuardExpr::Class(self.ident()?)),
+                Rule::flag_name => parts.push(GuardExpr::Flag(self.ident()?)),
                 Rule::kw_not => {
                     negated = true;
                     self.skip()?;
@@ -565,7 +605,7 @@ pub(super) fn too_deep(file: &SourceFile, at: usize, whole: bool) -> Diagnostic 
             _ => {}
         }
         end = at + token.as_span().end();
-        let part_done = matches!(rule, Rule::class_name | Rule::rparen);
+        let part_done = matches!(rule, Rule::class_name | Rule::flag_name | Rule::rparen);
         if !whole && open == 0 && part_done {
             break;
         }

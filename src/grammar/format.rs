@@ -339,5 +339,6 @@ fn code(grammar: &Grammar, line: &Line, widths: &Widths) -> Option<String> {
         Item::Transition(decl) => print::transition(decl),
         Item::Ignore(decl) => print::ignore(decl),
         Item::Property(decl) => print::property(decl),
+        Item::Flag(decl) => format!("flag {}", decl.name.name),
     })
 }

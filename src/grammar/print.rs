@@ -5,7 +5,7 @@ use super::ast::{
     PropertyDecl, PropertyKind, StateDecl, TransitionDecl,
 };
 
-/// `on EVENT [when CONDITION] from S, ... to T [do ACTION, ...]`.
+/// `on EVENT [when CONDITION] from S, ... to T [do ACTION, ...] [set F, ...] [clear F, ...]`.
 pub(super) fn transition(decl: &TransitionDecl) -> String {
     let mut text = format!(
         "on {}{} from {} to {}",
@@ -18,6 +18,14 @@ pub(super) fn transition(decl: &TransitionDecl) -> String {
         let calls: Vec<String> = decl.actions.iter().map(call).collect();
         text.push_str(" do ");
         text.push_str(&calls.join(", "));
+    }
+    for (keyword, flags) in [("set", &decl.set), ("clear", &decl.clear)] {
+        if !flags.is_empty() {
+            text.push_str(&format!(
+                " {keyword} {}",
+                names(flags.iter().map(|f| f.name.as_str()))
+            ));
+        }
     }
     text
 }
@@ -93,6 +101,7 @@ fn event(event: &EventSpec) -> String {
         EventKind::GraspLost => "grasp_lost".to_owned(),
         EventKind::ActionFailed => "action_failed".to_owned(),
         EventKind::Entry => "entry".to_owned(),
+        EventKind::OtherIntent => "any other intent".to_owned(),
     }
 }
 
@@ -111,6 +120,7 @@ fn guard_expr(expr: &GuardExpr) -> String {
     };
     match expr {
         GuardExpr::Class(class) => format!("class {}", class.name),
+        GuardExpr::Flag(flag) => flag.name.clone(),
         GuardExpr::Not(inner) => format!("not {}", group(inner, false)),
         GuardExpr::All(parts) => parts
             .iter()

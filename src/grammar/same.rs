@@ -76,7 +76,8 @@ impl Same for EventSpec {
             (EventKind::Intent { at: a }, EventKind::Intent { at: b }) => a.same(b),
             (EventKind::GraspLost, EventKind::GraspLost)
             | (EventKind::ActionFailed, EventKind::ActionFailed)
-            | (EventKind::Entry, EventKind::Entry) => true,
+            | (EventKind::Entry, EventKind::Entry)
+            | (EventKind::OtherIntent, EventKind::OtherIntent) => true,
             _ => false,
         }
     }
@@ -85,7 +86,8 @@ impl Same for EventSpec {
 impl Same for GuardExpr {
     fn same(&self, other: &Self) -> bool {
         match (self, other) {
-            (GuardExpr::Class(a), GuardExpr::Class(b)) => a.same(b),
+            (GuardExpr::Class(a), GuardExpr::Class(b))
+            | (GuardExpr::Flag(a), GuardExpr::Flag(b)) => a.same(b),
             (GuardExpr::Not(a), GuardExpr::Not(b)) => a.same(b),
             (GuardExpr::All(a), GuardExpr::All(b)) | (GuardExpr::Any(a), GuardExpr::Any(b)) => {
                 a.same(b)
@@ -162,11 +164,14 @@ impl Same for Item {
                     && a.from.same(&b.from)
                     && a.to.same(&b.to)
                     && a.actions.same(&b.actions)
+                    && a.set.same(&b.set)
+                    && a.clear.same(&b.clear)
             }
             (Item::Ignore(a), Item::Ignore(b)) => {
                 a.event.same(&b.event) && a.guard.same(&b.guard) && a.from.same(&b.from)
             }
             (Item::Property(a), Item::Property(b)) => a.kind.same(&b.kind),
+            (Item::Flag(a), Item::Flag(b)) => a.name.same(&b.name),
             _ => false,
         }
     }

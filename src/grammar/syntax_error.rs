@@ -7,7 +7,7 @@ use super::span::{SourceFile, Span};
 
 /// The keywords, in the order of the README's language reference and of `grammar.pest`
 /// (`tests/grammar_language.rs` keeps the three lists the same).
-const KEYWORDS: [&str; 30] = [
+const KEYWORDS: [&str; 34] = [
     "grammar",
     "state",
     "initial",
@@ -38,6 +38,10 @@ const KEYWORDS: [&str; 30] = [
     "and",
     "or",
     "class",
+    "flag",
+    "set",
+    "clear",
+    "other",
 ];
 
 /// A keyword of the language (a word that cannot be a name), by its place in [`KEYWORDS`].
@@ -62,7 +66,7 @@ impl Keyword {
 /// which a message lists things of the same rank (see [`rank`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Expected {
-    /// A declaration: `state`, `initial`, `kind`, `on`, `ignore` or `property`.
+    /// A declaration: `state`, `initial`, `kind`, `flag`, `on`, `ignore` or `property`.
     Item,
     /// `open` or `closed`.
     Grip,
@@ -92,6 +96,8 @@ pub(super) enum Expected {
     ClassName,
     /// An action name.
     ActionName,
+    /// A flag name.
+    FlagName,
     /// A number.
     Number,
     /// `,`.
@@ -109,7 +115,7 @@ pub(super) enum Expected {
 }
 
 /// The fixed variants of [`Expected`] before the keywords, in order.
-const BEFORE_KEYWORDS: [Expected; 20] = [
+const BEFORE_KEYWORDS: [Expected; 21] = [
     Expected::Item,
     Expected::Grip,
     Expected::Holds,
@@ -125,6 +131,7 @@ const BEFORE_KEYWORDS: [Expected; 20] = [
     Expected::BitName,
     Expected::ClassName,
     Expected::ActionName,
+    Expected::FlagName,
     Expected::Number,
     Expected::Comma,
     Expected::Eq,
@@ -196,6 +203,7 @@ pub(super) fn expected_of(rule: Rule) -> Option<Expected> {
         Rule::bit_name => Expected::BitName,
         Rule::class_name => Expected::ClassName,
         Rule::action_name => Expected::ActionName,
+        Rule::flag_name => Expected::FlagName,
         Rule::number => Expected::Number,
         Rule::comma => Expected::Comma,
         Rule::eq => Expected::Eq,
@@ -220,13 +228,14 @@ fn phrase(e: Expected) -> String {
         Expected::Keyword(k) => return format!("`{}`", k.word()),
         Expected::GrammarName => "the grammar's name",
         Expected::Item => {
-            "a declaration (`state`, `initial`, `kind`, `on`, `ignore` or `property`)"
+            "a declaration (`state`, `initial`, `kind`, `flag`, `on`, `ignore` or `property`)"
         }
         Expected::StateName => "a state name",
         Expected::KindName => "a kind name",
         Expected::BitName | Expected::Literal => "an affordance bit or kind name",
         Expected::ClassName => "an object class name",
         Expected::ActionName => "an action",
+        Expected::FlagName => "a flag name",
         Expected::Arg => "an argument (a value such as `gaze`, or `name = number`)",
         Expected::Number => "a number",
         Expected::Comma => "`,`",
@@ -237,7 +246,7 @@ fn phrase(e: Expected) -> String {
         Expected::Holds => "`nothing` or a pattern",
         Expected::Pattern => "a pattern (a kind name, affordance bits such as `G !P`, or `any`)",
         Expected::Event => "an event (`intent at ...`, `grasp_lost`, `action_failed` or `entry`)",
-        Expected::Condition => "a condition (`class NAME`, `not ...` or `( ... )`)",
+        Expected::Condition => "a condition (`class NAME`, a flag, `not ...` or `( ... )`)",
         Expected::PropertyForm => "`never` or `always`",
         Expected::End => "the end of the file",
     };
@@ -255,6 +264,7 @@ fn is_name(e: Expected) -> bool {
             | Expected::Literal
             | Expected::ClassName
             | Expected::ActionName
+            | Expected::FlagName
             | Expected::Arg
             | Expected::Pattern
     )
@@ -470,9 +480,12 @@ fn declaration_form(keyword: &str) -> Option<&'static str> {
         "initial" => "the initial state is declared as `initial STATE`",
         "kind" => "a kind reads `kind NAME = PATTERN`, e.g. `kind cup = G P`",
         "on" => {
-            "a transition reads `on EVENT [when CONDITION] from STATE, ... to STATE [do ACTION, ...]`"
+            "a transition reads `on EVENT [when CONDITION] from STATE, ... to STATE [do ACTION, ...] [set FLAG, ...] [clear FLAG, ...]`"
         }
-        "ignore" => "an ignore reads `ignore EVENT [when CONDITION] from STATE, ...`",
+        "ignore" => {
+            "an ignore reads `ignore EVENT [when CONDITION] from STATE, ...` or `ignore any other intent from STATE, ...`"
+        }
+        "flag" => "a flag is declared as `flag NAME`",
         "property" => {
             "a property reads `property never ACTION [at PATTERN] [unless holds PATTERN]` or `property always reaches STATE`"
         }

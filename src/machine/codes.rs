@@ -53,6 +53,14 @@ pub const WRIST_ROTATION: &str = "E052";
 pub const TOOL_POINT_SPEED: &str = "E053";
 /// A transition's actions together break a rotation limit.
 pub const PLAN_ROTATION: &str = "E054";
+/// A condition, `set` or `clear` names no declared flag.
+pub const UNKNOWN_FLAG: &str = "E060";
+/// One transition both sets and clears a flag.
+pub const FLAG_SET_AND_CLEARED: &str = "E061";
+/// An `entry` transition's condition tests a flag.
+pub const ENTRY_TESTS_FLAG: &str = "E062";
+/// More flags than the verifier explores.
+pub const TOO_MANY_FLAGS: &str = "E063";
 /// An intent at a catalogued class that a state neither handles nor ignores.
 pub const UNHANDLED_INTENT: &str = "W001";
 /// `grasp_lost` neither handled nor ignored in a state holding an object.
@@ -63,6 +71,8 @@ pub const UNUSED_KIND: &str = "W003";
 pub const OVERLAPPING_STATES: &str = "W004";
 /// A transition that fires on no stimulus of the domain in any of its source states.
 pub const DEAD_TRANSITION: &str = "W005";
+/// A flag no condition tests, or one that no transition sets.
+pub const UNUSED_FLAG: &str = "W010";
 
 /// One entry of the code table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -222,6 +232,26 @@ pub const CODES: &[CodeInfo] = &[
         "plan rotates too far",
         "a transition's actions together tilt the tool or wind the wrist beyond the default limits, though none does alone",
     ),
+    e(
+        UNKNOWN_FLAG,
+        "unknown flag",
+        "a condition, `set` or `clear` names a flag the grammar does not declare with `flag NAME`",
+    ),
+    e(
+        FLAG_SET_AND_CLEARED,
+        "flag set and cleared",
+        "one transition both sets and clears the same flag; keep one of the two",
+    ),
+    e(
+        ENTRY_TESTS_FLAG,
+        "entry condition tests a flag",
+        "an `entry` transition's condition tests a flag, so whether a state waits for the user would depend on memory; test the flag on the transition that enters the state",
+    ),
+    e(
+        TOO_MANY_FLAGS,
+        "too many flags",
+        "a grammar declares more than 16 flags; the verifier explores every combination that can be reached",
+    ),
     w(
         UNHANDLED_INTENT,
         "unhandled intent",
@@ -246,6 +276,11 @@ pub const CODES: &[CodeInfo] = &[
         DEAD_TRANSITION,
         "dead transition",
         "a transition fires on no stimulus of the domain in any of its source states (or its source is transient)",
+    ),
+    w(
+        UNUSED_FLAG,
+        "unused flag",
+        "a declared flag is tested by no condition (it changes nothing), or set by no transition (a condition on it never holds)",
     ),
 ];
 

@@ -35,6 +35,9 @@ mod domain;
 
 use std::fmt::Write as _;
 
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+
 use crate::catalog::Catalog;
 use crate::grammar::span::SourceFile;
 
@@ -57,6 +60,8 @@ pub struct Options {
     pub transitions: usize,
     /// Probability, 0..=1, that an extra transition or a property is a deliberate mistake.
     pub violation_rate: f64,
+    /// Flags (task memory) to declare, at most 16; see [`Options::with_flags`].
+    pub flags: usize,
 }
 
 impl Options {
@@ -66,6 +71,19 @@ impl Options {
             seed,
             transitions,
             violation_rate: 0.0,
+            flags: 0,
+        }
+    }
+
+    /// The same with `flags` flags `m0`, `m1`, ...: transitions set and clear them at random,
+    /// about one intent transition in ten is split into twins `when (C) and mN` and `when
+    /// (C) and not mN` (together they fire where the original did, so a well-formed grammar
+    /// stays well-formed; at a positive rate the second twin tests another flag instead, with
+    /// that probability: [`Violation::FlagGuard`]), and some states `ignore any other intent`.
+    pub fn with_flags(self, flags: usize) -> Self {
+        Options {
+            flags: flags.min(crate::machine::MAX_FLAGS),
+            ..self
         }
     }
 
@@ -100,6 +118,8 @@ pub enum Violation {
     Unreachable,
     /// A property emitted without checking it: it may hold or fail.
     UncheckedProperty,
+    /// Twin transitions whose flag conditions may overlap (both fire) or leave a gap.
+    FlagGuard,
 }
 
 /// One deliberate mistake and the grammar line that carries it.
@@ -272,10 +292,39 @@ fn render_grammar(name: &str, options: &Options, n: &Names) -> (String, Vec<Inje
         lines.push(format!("kind k{i} = {}", n.pattern(*k)));
     }
     lines.push(String::new());
+    let flag_names: Vec<String> = (0..options.flags).map(|i| format!("m{i}")).collect();
+    for flag in &flag_names {
+        lines.push(format!("flag {flag}"));
+    }
+    let mut memory = Memory {
+        rng: Pcg64::seed_from_u64(options.seed ^ 0x6d65_6d6f_7279),
+        flags: &flag_names,
+        rate: options.violation_rate,
+    };
     let mut decl_line = Vec::new();
+    let mut flag_guards = Vec::new();
     for d in &b.decls {
         decl_line.push(lines.len() + 1);
-        lines.push(n.decl(d));
+        match memory.twins(d, n) {
+            Some((first, second, overlapping)) => {
+                lines.push(first);
+                if overlapping {
+                    flag_guards.push(lines.len() + 1);
+                }
+                lines.push(second);
+            }
+            None => {
+                let line = n.decl(d);
+                lines.push(memory.changes(d, line));
+            }
+        }
+    }
+    if !flag_names.is_empty() {
+        for s in &b.states {
+            if memory.rng.random_bool(0.1) {
+                lines.push(format!("ignore any other intent from {}", s.name));
+            }
+        }
     }
     lines.push(String::new());
     let mut prop_line = Vec::new();
@@ -294,11 +343,80 @@ fn render_grammar(name: &str, options: &Options, n: &Names) -> (String, Vec<Inje
                 Item::State(i) => state_line[i],
             },
         })
+        .chain(flag_guards.into_iter().map(|line| Injected {
+            violation: Violation::FlagGuard,
+            line,
+        }))
         .collect();
     injected.sort_by_key(|i| i.line);
     let mut text = lines.join("\n");
     text.push('\n');
     (text, injected)
+}
+
+/// The flags of a generated grammar: who sets and clears them, and the twins that test them.
+struct Memory<'a> {
+    rng: Pcg64,
+    flags: &'a [String],
+    rate: f64,
+}
+
+impl Memory<'_> {
+    /// `line` with random `set` and `clear` clauses (different flags).
+    fn changes(&mut self, d: &Decl, mut line: String) -> String {
+        if self.flags.is_empty() || d.to.is_none() {
+            return line;
+        }
+        let set = self
+            .rng
+            .random_bool(0.3)
+            .then(|| self.rng.random_range(0..self.flags.len()));
+        if let Some(i) = set {
+            let _ = write!(line, " set {}", self.flags[i]);
+        }
+        if self.rng.random_bool(0.2) {
+            let j = self.rng.random_range(0..self.flags.len());
+            if set != Some(j) {
+                let _ = write!(line, " clear {}", self.flags[j]);
+            }
+        }
+        line
+    }
+
+    /// Twins of an intent transition, one testing a flag and one its negation (or, as a
+    /// deliberate mistake, another flag: the third value is then true).
+    fn twins(&mut self, d: &Decl, n: &Names) -> Option<(String, String, bool)> {
+        if self.flags.is_empty()
+            || d.to.is_none()
+            || !matches!(d.event, Event::Intent(_))
+            || !self.rng.random_bool(0.1)
+        {
+            return None;
+        }
+        let f = self.rng.random_range(0..self.flags.len());
+        let overlapping = self.flags.len() > 1 && self.rng.random_bool(self.rate);
+        let other = if overlapping {
+            format!("m{}", (f + 1) % self.flags.len())
+        } else {
+            format!("not m{f}")
+        };
+        let condition = d
+            .guard
+            .as_ref()
+            .map(|g| format!("({}) and ", g.render(n.classes)))
+            .unwrap_or_default();
+        let mut twin = |test: &str| {
+            let mut plain = d.clone();
+            plain.guard = None;
+            let line = n.decl(&plain);
+            let (head, rest) = line.split_once(" from ").unwrap_or((line.as_str(), ""));
+            let line = format!("{head} when {condition}{test} from {rest}");
+            self.changes(d, line)
+        };
+        let first = twin(&format!("m{f}"));
+        let second = twin(&other);
+        Some((first, second, overlapping))
+    }
 }
 
 #[cfg(test)]

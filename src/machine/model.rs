@@ -16,6 +16,41 @@ pub struct StateId(pub usize);
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct TransitionId(pub usize);
 
+/// Index of a flag in [`Machine::flags`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct FlagId(pub usize);
+
+/// The most flags a grammar may declare (the verifier explores every reachable combination).
+pub const MAX_FLAGS: usize = 16;
+
+/// A set of flags (the task memory): bit `i` is flag `i` of [`Machine::flags`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Flags(pub u32);
+
+impl Flags {
+    /// No flag set (how every run starts).
+    pub const NONE: Flags = Flags(0);
+
+    /// True when `flag` is in the set.
+    pub fn contains(self, flag: FlagId) -> bool {
+        self.0 & (1 << flag.0) != 0
+    }
+
+    /// The set with `set` added and `clear` removed.
+    pub fn updated(self, set: Flags, clear: Flags) -> Flags {
+        Flags((self.0 & !clear.0) | set.0)
+    }
+}
+
+/// A declared flag (`flag fruit_in_bowl`).
+#[derive(Clone, Debug)]
+pub struct Flag {
+    /// Its name.
+    pub name: String,
+    /// The declaration.
+    pub span: Span,
+}
+
 /// What a state's hand holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Held {
@@ -83,13 +118,17 @@ pub enum Trigger {
     ActionFailed,
     /// Fires on entering the source state.
     Entry,
+    /// Any intent no transition of the state handles (only in an `ignore`: the catch-all).
+    OtherIntent,
 }
 
-/// A resolved guard over the gazed object's class.
+/// A resolved guard over the gazed object's class and the flags.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Guard {
     /// The gazed object is of this class.
     Class(ClassId),
+    /// The flag is set.
+    Flag(FlagId),
     /// Negation.
     Not(Box<Guard>),
     /// Conjunction.
@@ -99,13 +138,51 @@ pub enum Guard {
 }
 
 impl Guard {
-    /// Evaluates the guard for a gazed class (`None`: an object of no catalogued class).
-    pub fn holds(&self, class: Option<ClassId>) -> bool {
+    /// Evaluates the guard for a gazed class (`None`: an object of no catalogued class) and
+    /// the flags set.
+    pub fn holds(&self, class: Option<ClassId>, flags: Flags) -> bool {
         match self {
             Guard::Class(c) => class == Some(*c),
-            Guard::Not(g) => !g.holds(class),
-            Guard::All(gs) => gs.iter().all(|g| g.holds(class)),
-            Guard::Any(gs) => gs.iter().any(|g| g.holds(class)),
+            Guard::Flag(f) => flags.contains(*f),
+            Guard::Not(g) => !g.holds(class, flags),
+            Guard::All(gs) => gs.iter().all(|g| g.holds(class, flags)),
+            Guard::Any(gs) => gs.iter().any(|g| g.holds(class, flags)),
+        }
+    }
+
+    /// The guard's value for a gazed class whatever the flags: `Some` when the flags do not
+    /// decide it, `None` when they may (three-valued, so a `None` may still be constant).
+    pub fn for_class(&self, class: Option<ClassId>) -> Option<bool> {
+        match self {
+            Guard::Class(c) => Some(class == Some(*c)),
+            Guard::Flag(_) => None,
+            Guard::Not(g) => g.for_class(class).map(|v| !v),
+            Guard::All(gs) => gs
+                .iter()
+                .try_fold(true, |all, g| match g.for_class(class) {
+                    Some(false) => Err(()),
+                    Some(true) => Ok(all),
+                    None => Ok(false),
+                })
+                .map_or(Some(false), |all| all.then_some(true)),
+            Guard::Any(gs) => gs
+                .iter()
+                .try_fold(false, |unknown, g| match g.for_class(class) {
+                    Some(true) => Err(()),
+                    Some(false) => Ok(unknown),
+                    None => Ok(true),
+                })
+                .map_or(Some(true), |unknown| (!unknown).then_some(false)),
+        }
+    }
+
+    /// The flags the guard tests.
+    pub fn flags(&self) -> Flags {
+        match self {
+            Guard::Class(_) => Flags::NONE,
+            Guard::Flag(f) => Flags(1 << f.0),
+            Guard::Not(g) => g.flags(),
+            Guard::All(gs) | Guard::Any(gs) => Flags(gs.iter().fold(0, |acc, g| acc | g.flags().0)),
         }
     }
 }
@@ -150,6 +227,10 @@ pub struct Transition {
     pub to: StateId,
     /// The plan, in order.
     pub actions: Vec<PlannedAction>,
+    /// Flags set when the plan completes.
+    pub set: Flags,
+    /// Flags cleared when the plan completes.
+    pub clear: Flags,
     /// The declaration.
     pub span: Span,
 }
@@ -236,6 +317,8 @@ pub struct Machine {
     pub initial: StateId,
     /// Kinds in declaration order.
     pub kinds: Vec<Kind>,
+    /// Flags in declaration order, index = [`FlagId`].
+    pub flags: Vec<Flag>,
     /// Object classes from the catalogue, index = [`ClassId`].
     pub classes: Vec<ClassInfo>,
     /// Transitions in declaration order.

@@ -8,17 +8,18 @@ use crate::catalog::{AffordancePattern, AffordanceSet, ClassId};
 use crate::grammar::ast::Grip;
 
 use super::model::{
-    Guard, Held, Ignore, Machine, StateId, Stimulus, Transition, TransitionId, Trigger,
+    Flags, Guard, Held, Ignore, Machine, StateId, Stimulus, Transition, TransitionId, Trigger,
 };
 
 impl Trigger {
     /// True when the trigger is raised by `stimulus` (for an intent: the gazed bits match one
-    /// alternative). `Entry` is raised by no stimulus.
+    /// alternative; the catch-all takes every intent). `Entry` is raised by no stimulus.
     pub fn raised_by(&self, stimulus: &Stimulus) -> bool {
         match (self, stimulus) {
             (Trigger::Intent { at }, Stimulus::Intent { affordances, .. }) => {
                 at.iter().any(|target| target.pattern.matches(*affordances))
             }
+            (Trigger::OtherIntent, Stimulus::Intent { .. }) => true,
             (Trigger::GraspLost, Stimulus::GraspLost) => true,
             (Trigger::ActionFailed, Stimulus::ActionFailed) => true,
             _ => false,
@@ -27,9 +28,9 @@ impl Trigger {
 }
 
 /// True when an optional guard holds for a gazed class (`None`: no catalogued class, or no
-/// gazed object at all as for `grasp_lost`, `action_failed` and `entry`).
-fn guard_holds(guard: Option<&Guard>, class: Option<ClassId>) -> bool {
-    guard.is_none_or(|g| g.holds(class))
+/// gazed object at all as for `grasp_lost`, `action_failed` and `entry`) and the flags.
+fn guard_holds(guard: Option<&Guard>, class: Option<ClassId>, flags: Flags) -> bool {
+    guard.is_none_or(|g| g.holds(class, flags))
 }
 
 impl Stimulus {
@@ -67,22 +68,48 @@ impl Stimulus {
 }
 
 impl Transition {
-    /// True when the transition fires on `stimulus` in one of its source states.
-    pub fn fires_on(&self, stimulus: &Stimulus) -> bool {
-        self.trigger.raised_by(stimulus) && guard_holds(self.guard.as_ref(), stimulus.class())
+    /// True when the transition fires on `stimulus` in one of its source states with `flags`
+    /// set.
+    pub fn fires_on(&self, stimulus: &Stimulus, flags: Flags) -> bool {
+        self.trigger.raised_by(stimulus)
+            && guard_holds(self.guard.as_ref(), stimulus.class(), flags)
+    }
+
+    /// True when the transition may fire on `stimulus` with some flags: its trigger is raised
+    /// and the gazed class alone does not make its guard false.
+    pub fn may_fire_on(&self, stimulus: &Stimulus) -> bool {
+        self.trigger.raised_by(stimulus)
+            && self
+                .guard
+                .as_ref()
+                .is_none_or(|g| g.for_class(stimulus.class()) != Some(false))
+    }
+
+    /// True when the guard tests a flag (so whether it fires depends on the task memory).
+    pub fn tests_flags(&self) -> bool {
+        self.guard
+            .as_ref()
+            .is_some_and(|g| g.flags() != Flags::NONE)
     }
 
     /// True for an `entry` transition whose guard holds with no gazed object: it runs at once
-    /// on entering its source state.
+    /// on entering its source state. (Entry guards test no flag: E062.)
     pub fn fires_on_entry(&self) -> bool {
-        self.trigger == Trigger::Entry && guard_holds(self.guard.as_ref(), None)
+        self.trigger == Trigger::Entry && guard_holds(self.guard.as_ref(), None, Flags::NONE)
     }
 }
 
 impl Ignore {
-    /// True when this declaration covers `stimulus`.
-    pub fn covers(&self, stimulus: &Stimulus) -> bool {
-        self.trigger.raised_by(stimulus) && guard_holds(self.guard.as_ref(), stimulus.class())
+    /// True when this declaration covers `stimulus` with `flags` set. The catch-all covers
+    /// every intent; it applies only where no transition fires (see [`Machine::is_ignored`]).
+    pub fn covers(&self, stimulus: &Stimulus, flags: Flags) -> bool {
+        self.trigger.raised_by(stimulus)
+            && guard_holds(self.guard.as_ref(), stimulus.class(), flags)
+    }
+
+    /// True for `ignore any other intent`.
+    pub fn is_catch_all(&self) -> bool {
+        self.trigger == Trigger::OtherIntent
     }
 }
 
@@ -103,13 +130,14 @@ impl Machine {
         ids
     }
 
-    /// The transition that fires in `state` on `stimulus`: the first in declaration order
-    /// whose trigger and guard match (a verified machine has at most one). `None` means the
-    /// stimulus changes nothing. Entry transitions never fire on a stimulus (see [`entry`]).
+    /// The transition that fires in `state` with `flags` set on `stimulus`: the first in
+    /// declaration order whose trigger and guard match (a verified machine has at most one).
+    /// `None` means the stimulus changes nothing. Entry transitions never fire on a stimulus
+    /// (see [`entry`]).
     ///
     /// [`entry`]: Machine::entry
-    pub fn fire(&self, state: StateId, stimulus: &Stimulus) -> Option<TransitionId> {
-        self.first_outgoing(state, |t| t.fires_on(stimulus))
+    pub fn fire(&self, state: StateId, flags: Flags, stimulus: &Stimulus) -> Option<TransitionId> {
+        self.first_outgoing(state, |t| t.fires_on(stimulus, flags))
     }
 
     /// The entry transition that runs at once on entering `state`, if any: the first in
@@ -123,11 +151,34 @@ impl Machine {
         self.entry(state).is_some()
     }
 
-    /// True when an `ignore` declaration covers `stimulus` in `state`.
-    pub fn is_ignored(&self, state: StateId, stimulus: &Stimulus) -> bool {
+    /// True when an `ignore` declaration covers `stimulus` in `state` with `flags` set (asked
+    /// where no transition fires, so the catch-all covers every intent).
+    pub fn is_ignored(&self, state: StateId, flags: Flags, stimulus: &Stimulus) -> bool {
         self.ignores
             .iter()
-            .any(|i| i.from.contains(&state) && i.covers(stimulus))
+            .any(|i| i.from.contains(&state) && i.covers(stimulus, flags))
+    }
+
+    /// The names of the flags in `flags`, in declaration order, e.g. `fruit_in_bowl, served`.
+    pub fn describe_flags(&self, flags: Flags) -> String {
+        self.flags
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| flags.0 & (1 << i) != 0)
+            .map(|(_, f)| f.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// A state with the flags set, as traces and recordings name it: `idle` when no flag is
+    /// set, else `idle [fruit_in_bowl, served]`.
+    pub fn describe_state(&self, state: StateId, flags: Flags) -> String {
+        let name = self.states.get(state.0).map_or("?", |s| s.name.as_str());
+        if flags == Flags::NONE {
+            name.to_string()
+        } else {
+            format!("{name} [{}]", self.describe_flags(flags))
+        }
     }
 
     fn first_outgoing(

@@ -15,7 +15,7 @@ use super::scene::{SceneMarkers, static_frames, transform};
 use super::{LIBRARY, attachment, topics};
 use crate::catalog::Objects;
 use crate::engine::EventKind;
-use crate::machine::{Machine, StateId};
+use crate::machine::{Flags, Machine, StateId};
 use crate::ros2msg::builtin_interfaces::to_nanos;
 use crate::ros2msg::convert::{engine as econv, frames, perception as pconv};
 use crate::ros2msg::gazegrammar_msgs as gg;
@@ -66,6 +66,7 @@ pub struct McapRecorder<W: Write + Seek> {
     machine: Machine,
     objects: Objects,
     state: StateId,
+    flags: Flags,
     scene: SceneMarkers,
     last_markers_s: f64,
     messages: u64,
@@ -113,6 +114,7 @@ impl<W: Write + Seek> McapRecorder<W> {
             machine: machine.clone(),
             objects: objects.clone(),
             state: machine.initial,
+            flags: Flags::NONE,
             scene: SceneMarkers::new(rig),
             last_markers_s: f64::NEG_INFINITY,
             messages: 0,
@@ -238,8 +240,10 @@ impl<W: Write + Seek> McapRecorder<W> {
             }
             Record::Event(e) => {
                 match &e.kind {
-                    EventKind::Entered { state } | EventKind::PlanFinished { state, .. } => {
+                    EventKind::Entered { state, flags }
+                    | EventKind::PlanFinished { state, flags, .. } => {
                         self.state = *state;
+                        self.flags = *flags;
                     }
                     EventKind::StateReconciled { to, .. } => self.state = *to,
                     _ => {}
@@ -253,7 +257,7 @@ impl<W: Write + Seek> McapRecorder<W> {
                 if let Some(r) = econv::action_result(e) {
                     self.write(topics::ACTION_RESULT, e.time_s, &r)?;
                 }
-                let message = econv::engine_event(e, &self.machine, self.state);
+                let message = econv::engine_event(e, &self.machine, self.state, self.flags);
                 self.write(topics::EVENT, e.time_s, &message)
             }
             Record::Glove {
@@ -281,6 +285,7 @@ impl<W: Write + Seek> McapRecorder<W> {
             } => {
                 self.machine = machine.clone();
                 self.state = machine.initial;
+                self.flags = Flags::NONE;
                 let Some(writer) = self.writer.as_mut() else {
                     return Ok(());
                 };
@@ -290,13 +295,15 @@ impl<W: Write + Seek> McapRecorder<W> {
             }
             Record::Devices(d) => {
                 self.state = d.state;
+                self.flags = d.flags;
                 let devices = econv::Devices {
                     tool: d.tool,
                     arm: d.arm,
                     glove: d.glove,
                     reading: d.reading,
                 };
-                let message = econv::robot_state(d.time_s, &devices, &self.machine, d.state);
+                let message =
+                    econv::robot_state(d.time_s, &devices, &self.machine, d.state, d.flags);
                 self.write(topics::ROBOT_STATE, d.time_s, &message)?;
                 // The frames move once per tick: the tool, and the head at its latest pose.
                 let mut tf = TFMessage {

@@ -10,7 +10,7 @@
 use crate::catalog::Catalog;
 use crate::drivers::sim::{SimArm, SimArmConfig, SimGlove, SimGloveConfig};
 use crate::engine::{Arm, Engine, Event, EventKind, Glove, GloveStatus, Input};
-use crate::machine::{Machine, StateId, Verified};
+use crate::machine::{Flags, Machine, StateId, Verified};
 use crate::perception::camera::Method;
 use crate::perception::depth::DepthWindow;
 use crate::perception::detections::{DetectionFrame, LabelMap};
@@ -93,7 +93,7 @@ pub struct Bridge<R: Recorder = NoRecorder> {
     head: Option<PoseSample>,
     gate: Gate,
     now_s: f64,
-    published: Option<(StateId, crate::engine::ArmStatus, GloveStatus)>,
+    published: Option<(StateId, Flags, crate::engine::ArmStatus, GloveStatus)>,
     record_depth_images: bool,
 }
 
@@ -469,11 +469,12 @@ impl<R: Recorder> Bridge<R> {
         let engine = session.engine();
         let machine = engine.machine();
         for event in events {
-            let state = match &event.kind {
-                EventKind::PlanFinished { state, .. } | EventKind::Entered { state } => *state,
-                _ => engine.state(),
+            let (state, flags) = match &event.kind {
+                EventKind::PlanFinished { state, flags, .. }
+                | EventKind::Entered { state, flags } => (*state, *flags),
+                _ => (engine.state(), engine.flags()),
             };
-            out.push(Output::Event(engine_event(event, machine, state)));
+            out.push(Output::Event(engine_event(event, machine, state, flags)));
         }
         let frame = &self.config.frames.base;
         if let Some(handle) = &self.arm {
@@ -488,7 +489,7 @@ impl<R: Recorder> Bridge<R> {
         }
         let arm = engine.arm();
         let glove = engine.glove();
-        let now = (engine.state(), arm.status(), glove.status());
+        let now = (engine.state(), engine.flags(), arm.status(), glove.status());
         if self.published != Some(now) {
             self.published = Some(now);
             let devices = Devices {
@@ -497,7 +498,7 @@ impl<R: Recorder> Bridge<R> {
                 glove: glove.status(),
                 reading: glove.reading(),
             };
-            let mut state = robot_state(time_s, &devices, machine, engine.state());
+            let mut state = robot_state(time_s, &devices, machine, engine.state(), engine.flags());
             state.header.frame_id = self.config.frames.base.clone();
             out.push(Output::State(state));
         }
@@ -507,7 +508,7 @@ impl<R: Recorder> Bridge<R> {
             frames,
             point,
             &arm.pose(),
-            &crate::ros2msg::convert::engine::state_name(machine, engine.state()),
+            &machine.describe_state(engine.state(), engine.flags()),
         )));
         if let Ok(world_to_base) = self.config.rig.world_to_base() {
             out.push(Output::Tf(viz::tf(

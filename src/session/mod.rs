@@ -216,6 +216,7 @@ impl<A: Arm, G: Glove, R: Recorder> Session<A, G, R> {
             glove: engine.glove().status(),
             reading: engine.glove().reading(),
             state: engine.state(),
+            flags: engine.flags(),
         }));
         Ok(())
     }

@@ -6,7 +6,7 @@ use std::rc::Rc;
 use super::DepthRoi;
 use crate::engine::{ArmStatus, Event, GloveStatus, Pose};
 use crate::grammar::SourceFile;
-use crate::machine::{Machine, StateId};
+use crate::machine::{Flags, Machine, StateId};
 use crate::perception::Observation;
 use crate::perception::camera::CameraModel;
 use crate::perception::detections::DetectionFrame;
@@ -91,6 +91,8 @@ pub struct Devices {
     pub reading: GloveReading,
     /// The machine's state.
     pub state: StateId,
+    /// The flags set.
+    pub flags: Flags,
 }
 
 /// Takes every item of a session (an MCAP writer, a test's log).

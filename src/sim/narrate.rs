@@ -107,10 +107,14 @@ impl Narrator {
                 )
             }
             EventKind::StepFinished { .. } => return None,
-            EventKind::PlanFinished { state: s, .. } => {
-                format!("plan done, now {}", state(machine, *s))
+            EventKind::PlanFinished {
+                state: s, flags, ..
+            } => {
+                format!("plan done, now {}", machine.describe_state(*s, *flags))
             }
-            EventKind::Entered { state: s } => format!("state {}", state(machine, *s)),
+            EventKind::Entered { state: s, flags } => {
+                format!("state {}", machine.describe_state(*s, *flags))
+            }
             EventKind::IntentIgnored { reason } => match reason {
                 IgnoreReason::Busy => return None,
                 other => format!("intent ignored: {other:?}"),

@@ -8,7 +8,7 @@ use std::collections::{HashMap, HashSet, VecDeque};
 
 use gazegrammar::catalog::{AffordanceSet, Catalog, ClassId, HoldsChange, HoldsRequirement};
 use gazegrammar::grammar::ast::{self, EventKind, Grip, GuardExpr, Holds, Item};
-use gazegrammar::machine::Stimulus;
+use gazegrammar::machine::{Machine, Stimulus};
 
 /// Required-set and required-clear bit masks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -37,6 +37,8 @@ pub enum REvent {
     GraspLost,
     ActionFailed,
     Entry,
+    /// `any other intent` (ignores only).
+    OtherIntent,
 }
 
 #[derive(Clone, Debug)]
@@ -46,6 +48,9 @@ pub struct RTransition {
     pub from: Vec<usize>,
     pub to: usize,
     pub actions: Vec<String>,
+    /// Flags set, then cleared, when it completes (by name).
+    pub set: Vec<String>,
+    pub clear: Vec<String>,
 }
 
 #[derive(Clone, Debug)]
@@ -97,8 +102,12 @@ impl Obs {
     }
 }
 
-/// A concrete configuration: state index and held bits (`None`: nothing).
-pub type Conf = (usize, Option<u32>);
+/// A concrete configuration: state index, held bits (`None`: nothing) and the names of the
+/// flags set (sorted).
+pub type Conf = (usize, Option<u32>, Flags);
+
+/// The flags set, by name, sorted.
+pub type Flags = Vec<String>;
 
 /// The grammar, resolved by the reference.
 pub struct Reference<'c> {
@@ -160,6 +169,7 @@ impl<'c> Reference<'c> {
             EventKind::GraspLost => REvent::GraspLost,
             EventKind::ActionFailed => REvent::ActionFailed,
             EventKind::Entry => REvent::Entry,
+            EventKind::OtherIntent => REvent::OtherIntent,
         };
         let states = states
             .into_iter()
@@ -189,6 +199,8 @@ impl<'c> Reference<'c> {
                     from: t.from.iter().map(state).collect(),
                     to: state(&t.to),
                     actions: t.actions.iter().map(|a| a.name.name.clone()).collect(),
+                    set: t.set.iter().map(|f| f.name.clone()).collect(),
+                    clear: t.clear.iter().map(|f| f.name.clone()).collect(),
                 }),
                 Item::Ignore(i) => reference.ignores.push(RIgnore {
                     event: event(&i.event),
@@ -238,20 +250,22 @@ impl<'c> Reference<'c> {
         obs
     }
 
-    fn guard(expr: &GuardExpr, class: Option<&str>) -> bool {
+    fn guard(expr: &GuardExpr, class: Option<&str>, flags: &Flags) -> bool {
         match expr {
             GuardExpr::Class(c) => class == Some(c.name.as_str()),
-            GuardExpr::Not(e) => !Self::guard(e, class),
-            GuardExpr::All(es) => es.iter().all(|e| Self::guard(e, class)),
-            GuardExpr::Any(es) => es.iter().any(|e| Self::guard(e, class)),
+            GuardExpr::Flag(f) => flags.contains(&f.name),
+            GuardExpr::Not(e) => !Self::guard(e, class, flags),
+            GuardExpr::All(es) => es.iter().all(|e| Self::guard(e, class, flags)),
+            GuardExpr::Any(es) => es.iter().any(|e| Self::guard(e, class, flags)),
         }
     }
 
-    fn event_matches(event: &REvent, guard: &Option<GuardExpr>, obs: &Obs) -> bool {
+    fn event_matches(event: &REvent, guard: &Option<GuardExpr>, obs: &Obs, flags: &Flags) -> bool {
         let raised = match (event, obs) {
             (REvent::Intent(alternatives), Obs::Intent { bits, .. }) => {
                 alternatives.iter().any(|p| p.matches(*bits))
             }
+            (REvent::OtherIntent, Obs::Intent { .. }) => true,
             (REvent::GraspLost, Obs::GraspLost) | (REvent::ActionFailed, Obs::ActionFailed) => true,
             _ => false,
         };
@@ -259,24 +273,39 @@ impl<'c> Reference<'c> {
             Obs::Intent { class, .. } => class.as_deref(),
             _ => None,
         };
-        raised && guard.as_ref().is_none_or(|g| Self::guard(g, class))
+        raised && guard.as_ref().is_none_or(|g| Self::guard(g, class, flags))
     }
 
-    /// Every transition (index among `on` declarations) that can fire on `obs` in `state`.
-    pub fn candidates(&self, state: usize, obs: &Obs) -> Vec<usize> {
+    /// Every transition (index among `on` declarations) that can fire on `obs` in `state`
+    /// with `flags` set.
+    pub fn candidates(&self, state: usize, obs: &Obs, flags: &Flags) -> Vec<usize> {
         (0..self.transitions.len())
             .filter(|&t| {
                 let tr = &self.transitions[t];
-                tr.from.contains(&state) && Self::event_matches(&tr.event, &tr.guard, obs)
+                tr.from.contains(&state) && Self::event_matches(&tr.event, &tr.guard, obs, flags)
             })
             .collect()
     }
 
-    /// True when an `ignore` covers `obs` in `state`.
-    pub fn ignored(&self, state: usize, obs: &Obs) -> bool {
+    /// True when an `ignore` covers `obs` in `state` with `flags` set.
+    pub fn ignored(&self, state: usize, obs: &Obs, flags: &Flags) -> bool {
         self.ignores
             .iter()
-            .any(|i| i.from.contains(&state) && Self::event_matches(&i.event, &i.guard, obs))
+            .any(|i| i.from.contains(&state) && Self::event_matches(&i.event, &i.guard, obs, flags))
+    }
+
+    /// The flags after transition `t` completes with `flags` set.
+    pub fn flags_after(&self, t: usize, flags: &Flags) -> Flags {
+        let tr = &self.transitions[t];
+        let mut next: Flags = flags
+            .iter()
+            .filter(|f| !tr.clear.contains(f))
+            .cloned()
+            .chain(tr.set.iter().cloned())
+            .collect();
+        next.sort();
+        next.dedup();
+        next
     }
 
     /// The entry transitions that run on entering `state`: those whose guard holds with no
@@ -287,7 +316,10 @@ impl<'c> Reference<'c> {
                 let tr = &self.transitions[t];
                 tr.event == REvent::Entry
                     && tr.from.contains(&state)
-                    && tr.guard.as_ref().is_none_or(|g| Self::guard(g, None))
+                    && tr
+                        .guard
+                        .as_ref()
+                        .is_none_or(|g| Self::guard(g, None, &Vec::new()))
             })
             .collect()
     }
@@ -362,17 +394,19 @@ impl<'c> Reference<'c> {
     /// The successors of a configuration, as (cause, transition, next): `None` cause for an
     /// entry transition.
     pub fn successors(&self, conf: Conf, obs: &[Obs]) -> Vec<(Option<usize>, usize, Conf)> {
-        let (state, held) = conf;
+        let (state, held, flags) = conf;
         let grip = self.states[state].grip;
         if let Some(t) = self.entry(state) {
             let (_, h, _) = self.run_plan(t, grip, held, None);
-            return vec![(None, t, (self.transitions[t].to, h))];
+            let next = (self.transitions[t].to, h, self.flags_after(t, &flags));
+            return vec![(None, t, next)];
         }
         let mut out = Vec::new();
         for (k, o) in obs.iter().enumerate() {
-            if let Some(&t) = self.candidates(state, o).first() {
+            if let Some(&t) = self.candidates(state, o, &flags).first() {
                 let (_, h, _) = self.run_plan(t, grip, held, Some(o));
-                out.push((Some(k), t, (self.transitions[t].to, h)));
+                let next = (self.transitions[t].to, h, self.flags_after(t, &flags));
+                out.push((Some(k), t, next));
             }
         }
         out
@@ -381,7 +415,7 @@ impl<'c> Reference<'c> {
     /// The initial configurations: the initial state with every held value it admits.
     pub fn initial_confs(&self, obs: &[Obs]) -> Vec<Conf> {
         match self.states[self.initial].holds {
-            None => vec![(self.initial, None)],
+            None => vec![(self.initial, None, Vec::new())],
             Some(p) => {
                 let mut values: Vec<u32> = obs
                     .iter()
@@ -395,7 +429,7 @@ impl<'c> Reference<'c> {
                 values.dedup();
                 values
                     .into_iter()
-                    .map(|b| (self.initial, Some(b)))
+                    .map(|b| (self.initial, Some(b), Vec::new()))
                     .collect()
             }
         }
@@ -406,14 +440,15 @@ impl<'c> Reference<'c> {
         let mut dist = HashMap::new();
         let mut queue = VecDeque::new();
         for c in self.initial_confs(obs) {
-            if dist.insert(c, 0).is_none() {
+            if !dist.contains_key(&c) {
+                dist.insert(c.clone(), 0);
                 queue.push_back(c);
             }
         }
         while let Some(c) = queue.pop_front() {
             let d = dist[&c];
             for (_, _, next) in self.successors(c, obs) {
-                if let std::collections::hash_map::Entry::Vacant(e) = dist.entry(next) {
+                if let std::collections::hash_map::Entry::Vacant(e) = dist.entry(next.clone()) {
                     e.insert(d + 1);
                     queue.push_back(next);
                 }
@@ -430,8 +465,8 @@ impl<'c> Reference<'c> {
         match &self.properties[p] {
             RProperty::Never { action, at, unless } => {
                 let mut shortest: Option<usize> = None;
-                for (&conf, &d) in &dist {
-                    for (k, t, _) in self.successors(conf, &obs) {
+                for (conf, &d) in &dist {
+                    for (k, t, _) in self.successors(conf.clone(), &obs) {
                         if !self.transitions[t].actions.contains(action) {
                             continue;
                         }
@@ -451,23 +486,26 @@ impl<'c> Reference<'c> {
             RProperty::AlwaysReaches(target) => {
                 // Fixpoint: a configuration can reach the target if it is in the target state
                 // or one of its successors can.
-                let confs: Vec<Conf> = dist.keys().copied().collect();
+                let confs: Vec<Conf> = dist.keys().cloned().collect();
                 let succ: HashMap<Conf, Vec<Conf>> = confs
                     .iter()
-                    .map(|&c| {
+                    .map(|c| {
                         (
-                            c,
-                            self.successors(c, &obs).into_iter().map(|s| s.2).collect(),
+                            c.clone(),
+                            self.successors(c.clone(), &obs)
+                                .into_iter()
+                                .map(|s| s.2)
+                                .collect(),
                         )
                     })
                     .collect();
                 let mut good: HashSet<Conf> =
-                    confs.iter().copied().filter(|c| c.0 == *target).collect();
+                    confs.iter().filter(|c| c.0 == *target).cloned().collect();
                 loop {
                     let before = good.len();
-                    for &c in &confs {
-                        if !good.contains(&c) && succ[&c].iter().any(|n| good.contains(n)) {
-                            good.insert(c);
+                    for c in &confs {
+                        if !good.contains(c) && succ[c].iter().any(|n| good.contains(n)) {
+                            good.insert(c.clone());
                         }
                     }
                     if good.len() == before {
@@ -483,4 +521,17 @@ impl<'c> Reference<'c> {
             }
         }
     }
+}
+
+/// The machine's flag set for flags given by name (how the tests hand the reference's
+/// configurations to `Machine::fire`).
+pub fn machine_flags(machine: &Machine, flags: &Flags) -> gazegrammar::machine::Flags {
+    gazegrammar::machine::Flags(
+        machine
+            .flags
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| flags.contains(&f.name))
+            .fold(0, |acc, (i, _)| acc | 1 << i),
+    )
 }

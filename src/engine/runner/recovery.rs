@@ -104,7 +104,10 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         if !recover {
             return;
         }
-        if let Some(t) = self.machine.fire(self.state, &Stimulus::ActionFailed) {
+        if let Some(t) = self
+            .machine
+            .fire(self.state, self.flags, &Stimulus::ActionFailed)
+        {
             self.recover(now, t, events);
         } else {
             let state = self.state;
@@ -197,10 +200,14 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             EventKind::GraspLostDuringPlan { transition, index },
         );
         if closed_by_plan {
+            // The grasp happened: the machine is in the target, as the verifier models it.
             self.apply_changes(transition, gazed);
-            if to != self.state {
+            self.apply_flags(transition);
+            if to != self.state || self.flags != self.reported_flags {
                 self.state = to;
-                Self::push(events, now, EventKind::Entered { state: to });
+                self.reported_flags = self.flags;
+                let flags = self.flags;
+                Self::push(events, now, EventKind::Entered { state: to, flags });
             }
         }
         self.check_grasp(now, events);
@@ -218,7 +225,9 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         }
         if step::holds_object(state)
             && observed == GraspState::ClosedEmpty
-            && let Some(t) = self.machine.fire(self.state, &Stimulus::GraspLost)
+            && let Some(t) = self
+                .machine
+                .fire(self.state, self.flags, &Stimulus::GraspLost)
         {
             self.recover(now, t, events);
             return;

@@ -92,6 +92,7 @@ impl<A: Arm, G: Glove> Engine<A, G> {
         }
         if plan.steps.is_empty() {
             self.apply_changes(id, gazed.map(|g| g.class));
+            self.apply_flags(id);
             self.enter(now, to, true, events);
             return;
         }
@@ -187,6 +188,13 @@ impl<A: Arm, G: Glove> Engine<A, G> {
     }
 
     /// Records what the transition's actions change in what the hand holds.
+    /// Sets and clears the flags of a transition that completed (a failed plan changes none).
+    pub(super) fn apply_flags(&mut self, id: TransitionId) {
+        if let Some(t) = self.machine.transitions.get(id.0) {
+            self.flags = self.flags.updated(t.set, t.clear);
+        }
+    }
+
     pub(super) fn apply_changes(&mut self, id: TransitionId, gazed: Option<ClassId>) {
         let Some(t) = self.machine.transitions.get(id.0) else {
             return;

@@ -15,8 +15,8 @@ use crate::grammar::ast::{self, Grammar, Holds, Item};
 use crate::grammar::{Diagnostic, MAX_PER_CODE, limit_per_code};
 use crate::machine::codes;
 use crate::machine::model::{
-    ClassInfo, Held, Ignore, Kind, Machine, Property, PropertyKind, State, StateId, Transition,
-    TransitionId,
+    ClassInfo, Flag, Flags, Held, Ignore, Kind, Machine, Property, PropertyKind, State, StateId,
+    Transition, TransitionId, Trigger,
 };
 
 use names::Names;
@@ -66,7 +66,7 @@ pub fn compile(grammar: &Grammar, catalog: &Catalog) -> Result<Machine, Vec<Diag
             Item::Property(p) => {
                 properties.extend(property(p, &names, &mut patterns, &mut diags));
             }
-            Item::State(_) | Item::Kind(_) | Item::Initial(_) => {}
+            Item::State(_) | Item::Kind(_) | Item::Initial(_) | Item::Flag(_) => {}
         }
     }
 
@@ -108,6 +108,14 @@ pub fn compile(grammar: &Grammar, catalog: &Catalog) -> Result<Machine, Vec<Diag
         states,
         initial,
         kinds,
+        flags: names
+            .flag_decls
+            .iter()
+            .map(|f| Flag {
+                name: f.name.name.clone(),
+                span: f.span.clone(),
+            })
+            .collect(),
         classes: catalog
             .objects
             .classes
@@ -239,14 +247,64 @@ fn transition(
         .iter()
         .map(|c| calls::call(c, names, diags))
         .collect();
+    let set = flags(&t.set, names, diags);
+    let clear = flags(&t.clear, names, diags);
+    let (trigger, guard, set, clear) = (trigger?, guard?, set?, clear?);
+    for ident in &t.clear {
+        if names
+            .flags
+            .get(ident.name.as_str())
+            .is_some_and(|f| set.contains(*f))
+        {
+            diags.push(
+                Diagnostic::error(
+                    codes::FLAG_SET_AND_CLEARED,
+                    ident.span.clone(),
+                    format!("this transition both sets and clears flag `{}`", ident.name),
+                )
+                .with_primary_label("cleared here")
+                .with_help("keep either `set` or `clear` for this flag"),
+            );
+            return None;
+        }
+    }
+    if trigger == Trigger::Entry
+        && let Some(g) = t
+            .guard
+            .as_ref()
+            .filter(|_| guard.as_ref().is_some_and(|g| g.flags() != Flags::NONE))
+    {
+        diags.push(
+            Diagnostic::error(
+                codes::ENTRY_TESTS_FLAG,
+                g.span.clone(),
+                "an `entry` transition's condition tests a flag",
+            )
+            .with_primary_label("whether the state waits for the user would depend on memory")
+            .with_help(
+                "test the flag on the transitions that enter this state, or give each case its own state",
+            ),
+        );
+        return None;
+    }
     Some(Transition {
-        trigger: trigger?,
-        guard: guard?,
+        trigger,
+        guard,
         from: from?,
         to: to?,
         actions: actions.into_iter().collect::<Option<_>>()?,
+        set,
+        clear,
         span: t.span.clone(),
     })
+}
+
+/// The flags of a `set` or `clear` list.
+fn flags(idents: &[ast::Ident], names: &Names, diags: &mut Vec<Diagnostic>) -> Option<Flags> {
+    let resolved: Vec<_> = idents.iter().map(|i| names.flag(i, diags)).collect();
+    resolved
+        .into_iter()
+        .try_fold(Flags::NONE, |acc, f| Some(Flags(acc.0 | 1 << f?.0)))
 }
 
 fn ignore(

@@ -6,11 +6,11 @@ use std::collections::HashMap;
 use foldhash::fast::FixedState;
 
 use crate::catalog::Catalog;
-use crate::grammar::ast::{Grammar, Ident, Item};
+use crate::grammar::ast::{FlagDecl, Grammar, Ident, Item};
 use crate::grammar::diagnostic::did_you_mean;
 use crate::grammar::{Diagnostic, Span};
 use crate::machine::codes;
-use crate::machine::model::StateId;
+use crate::machine::model::{FlagId, MAX_FLAGS, StateId};
 
 /// Declared names and where each is declared.
 pub struct Names<'a> {
@@ -23,6 +23,11 @@ pub struct Names<'a> {
     kind_order: Vec<&'a str>,
     /// Bit name -> bit index.
     pub bits: HashMap<&'a str, usize, FixedState>,
+    /// Flag name -> index in declaration order (first declaration wins).
+    pub flags: HashMap<&'a str, FlagId, FixedState>,
+    flag_order: Vec<&'a str>,
+    /// The flag declarations that own their name, in order.
+    pub flag_decls: Vec<&'a FlagDecl>,
 }
 
 impl<'a> Names<'a> {
@@ -46,7 +51,11 @@ impl<'a> Names<'a> {
             kinds: HashMap::default(),
             kind_order: Vec::new(),
             bits,
+            flags: HashMap::default(),
+            flag_order: Vec::new(),
+            flag_decls: Vec::new(),
         };
+        let mut flag_spans: HashMap<&str, &Span, FixedState> = HashMap::default();
         let mut state_spans: HashMap<&str, &Span, FixedState> = HashMap::default();
         let mut kind_spans: HashMap<&str, &Span, FixedState> = HashMap::default();
         for item in &grammar.items {
@@ -81,6 +90,27 @@ impl<'a> Names<'a> {
                         names.kind_order.push(name);
                     }
                 }
+                Item::Flag(f) => {
+                    let name = f.name.name.as_str();
+                    if let Some(first) = flag_spans.get(name) {
+                        diags.push(duplicate("flag", &f.name, first));
+                    } else if names.flag_order.len() == MAX_FLAGS {
+                        diags.push(
+                            Diagnostic::error(
+                                codes::TOO_MANY_FLAGS,
+                                f.span.clone(),
+                                format!("flag `{name}` is one more than the {MAX_FLAGS} a grammar may declare"),
+                            )
+                            .with_primary_label("the verifier explores every reachable combination of flags")
+                            .with_help("keep what the task must remember to a few flags (or split the task into grammars)"),
+                        );
+                    } else {
+                        flag_spans.insert(name, &f.name.span);
+                        names.flags.insert(name, FlagId(names.flag_order.len()));
+                        names.flag_order.push(name);
+                        names.flag_decls.push(f);
+                    }
+                }
                 _ => {}
             }
         }
@@ -97,6 +127,30 @@ impl<'a> Names<'a> {
                 ident,
                 self.state_order.iter().copied(),
             ));
+        }
+        found
+    }
+
+    /// The flag called `ident`, or an unknown-flag error (pointing at `class NAME` when it is
+    /// an object class).
+    pub fn flag(&self, ident: &Ident, diags: &mut Vec<Diagnostic>) -> Option<FlagId> {
+        let found = self.flags.get(ident.name.as_str()).copied();
+        if found.is_none() {
+            let mut diag = unknown(
+                codes::UNKNOWN_FLAG,
+                "flag",
+                ident,
+                self.flag_order.iter().copied(),
+            );
+            let name = &ident.name;
+            if self.catalog.objects.classes.iter().any(|c| &c.name == name) {
+                diag = diag.with_help(format!(
+                    "`{name}` is an object class: a condition on the gazed object reads `class {name}`"
+                ));
+            } else if self.flag_order.is_empty() {
+                diag = diag.with_help(format!("declare it: `flag {name}`"));
+            }
+            diags.push(diag);
         }
         found
     }

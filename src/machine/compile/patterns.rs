@@ -1,4 +1,4 @@
-//! Resolving affordance patterns (bits and kind names), guards (classes) and events.
+//! Resolving affordance patterns (bits and kind names), guards (classes, flags) and events.
 
 use crate::catalog::{AffordancePattern, ClassId};
 use crate::grammar::ast::{self, EventKind, EventSpec, Pattern};
@@ -126,6 +126,7 @@ impl Patterns {
             EventKind::GraspLost => Trigger::GraspLost,
             EventKind::ActionFailed => Trigger::ActionFailed,
             EventKind::Entry => Trigger::Entry,
+            EventKind::OtherIntent => Trigger::OtherIntent,
         })
     }
 }
@@ -169,6 +170,7 @@ pub fn guard(expr: &ast::GuardExpr, names: &Names, diags: &mut Vec<Diagnostic>) 
                 }
             }
         }
+        ast::GuardExpr::Flag(ident) => names.flag(ident, diags).map(Guard::Flag),
         ast::GuardExpr::Not(inner) => guard(inner, names, diags).map(|g| Guard::Not(Box::new(g))),
         ast::GuardExpr::All(parts) => all(parts, names, diags).map(Guard::All),
         ast::GuardExpr::Any(parts) => all(parts, names, diags).map(Guard::Any),

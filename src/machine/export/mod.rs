@@ -9,7 +9,8 @@ pub mod mermaid;
 pub mod promela;
 
 use crate::machine::model::{
-    Guard, Machine, PlannedAction, PlannedArg, PropertyKind, Transition, TransitionId, Trigger,
+    Flags, Guard, Machine, PlannedAction, PlannedArg, PropertyKind, Transition, TransitionId,
+    Trigger,
 };
 
 pub use dot::to_dot;
@@ -33,6 +34,7 @@ pub fn trigger_label(machine: &Machine, trigger: &Trigger, guard: Option<&Guard>
         Trigger::GraspLost => "grasp_lost".to_string(),
         Trigger::ActionFailed => "action_failed".to_string(),
         Trigger::Entry => "entry".to_string(),
+        Trigger::OtherIntent => "any other intent".to_string(),
     };
     if let Some(guard) = guard {
         label.push_str(" when ");
@@ -41,13 +43,22 @@ pub fn trigger_label(machine: &Machine, trigger: &Trigger, guard: Option<&Guard>
     label
 }
 
-/// An edge's label: `event [kind] / actions`, e.g. `intent [cup] / reach(gaze), grasp`.
+/// An edge's label: `event [kind] / actions`, e.g. `intent [cup] / reach(gaze), grasp`,
+/// with the flags it changes (`/ drop set served`).
 pub fn transition_label(machine: &Machine, id: TransitionId) -> String {
     let t: &Transition = &machine.transitions[id.0];
     let mut label = trigger_label(machine, &t.trigger, t.guard.as_ref());
+    if !t.actions.is_empty() || t.set != Flags::NONE || t.clear != Flags::NONE {
+        label.push_str(" /");
+    }
     if !t.actions.is_empty() {
-        label.push_str(" / ");
+        label.push(' ');
         label.push_str(&actions_text(&t.actions));
+    }
+    for (keyword, flags) in [("set", t.set), ("clear", t.clear)] {
+        if flags != Flags::NONE {
+            label.push_str(&format!(" {keyword} {}", machine.describe_flags(flags)));
+        }
     }
     label
 }
@@ -116,6 +127,13 @@ fn guard_text(machine: &Machine, guard: &Guard, context: Precedence) -> String {
                 .map_or("?", |info| info.name.as_str());
             (format!("class {name}"), Precedence::Not)
         }
+        Guard::Flag(f) => (
+            machine
+                .flags
+                .get(f.0)
+                .map_or_else(|| "?".to_string(), |flag| flag.name.clone()),
+            Precedence::Not,
+        ),
         Guard::Not(inner) => (
             format!("not {}", guard_text(machine, inner, Precedence::Not)),
             Precedence::Not,

@@ -11,7 +11,7 @@ use thiserror::Error;
 use super::{actions_text, property_text, trigger_label};
 use crate::catalog::{AffordancePattern, Catalog, HoldsChange};
 use crate::machine::model::{
-    Guard, Held, Machine, PropertyKind, StateId, Transition, TransitionId, Trigger,
+    Flags, Guard, Held, Machine, PropertyKind, StateId, Transition, TransitionId, Trigger,
 };
 
 /// What to export.
@@ -25,15 +25,17 @@ pub struct PromelaOptions {
 /// What a marker statement `printf("MARK N: ...")` records when SPIN reaches it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Marker {
-    /// The run from the initial state reaches this state.
-    Reached(StateId),
-    /// After forking in `from`, the run reaches the state of `always reaches` property
-    /// `property` (an index in [`Machine::properties`]).
+    /// The run from the initial state reaches this state with these flags set.
+    Reached(StateId, Flags),
+    /// After forking in `from` with `flags` set, the run reaches the state of `always
+    /// reaches` property `property` (an index in [`Machine::properties`]).
     Reaches {
         /// The property.
         property: usize,
         /// Where the run forked.
         from: StateId,
+        /// The flags set when it forked.
+        flags: Flags,
     },
     /// `never` property `property` is violated by `transition` taken in `from`.
     Violates {
@@ -78,15 +80,17 @@ pub const HEADER: &str = "\
  *   ./pan                     # or: stop at the first `never` violation, with a trail
  *
  * The model. The process `machine` has one control location per state (label `at_NAME`);
- * `state` names it too, and `held` holds the affordance bits of the object in the hand
- * (NOTHING when empty): (state, held) is the verifier's configuration. The grip is not
+ * `state` names it too, `held` holds the affordance bits of the object in the hand
+ * (NOTHING when empty) and `flags` the grammar's flags (bit i = flag i, all clear at the
+ * start): (state, held, flags) is the verifier's configuration. The grip is not
  * modelled: it decides nothing here. In a state with an entry transition whose guard holds,
  * that transition runs at once. Otherwise the environment offers every stimulus of the
  * verification domain: an intent at each catalogued class (and, if exported with
  * --all-affordances, at an uncatalogued object of every bit combination), grasp_lost and
  * action_failed. The first transition in declaration order whose trigger and guard match
  * fires; if none does, nothing changes. A lost grasp empties the hand; then every action's
- * `changes` apply in order (`holds: gazed` takes the gazed object's bits).
+ * `changes` apply in order (`holds: gazed` takes the gazed object's bits); then the
+ * transition's `set` and `clear` change the flags.
  *
  * The properties. Every question is whether a marker statement (`printf(\"MARK N: ...\")`,
  * which changes nothing) is reachable; pan lists the statements it never reached, so one
@@ -97,12 +101,13 @@ pub const HEADER: &str = "\
  *   matching Q; if so it reaches its marker and fails an assertion. The property holds when
  *   none of its markers is reached (or, without -A, when no assertion fails).
  * - `always reaches S` means AG EF S, which is not LTL. It is decided as two reachability
- *   questions per state s: is s reached from the initial state (marker \"s reached\"), and is
- *   S reached from s (marker \"S reached from s\")? For the second, the run may fork once, at
- *   any moment (`start = state`), and go on from there. Which transition fires depends only
- *   on the state and the stimulus, so what is reachable from a configuration depends only
- *   on its state: at the fork the hand is emptied and no longer tracked. The property
- *   holds when every reached state s has its marker \"S reached from s\" reached.
+ *   questions per state s and flags f: is s reached with f from the initial state (marker
+ *   \"s reached\"), and is S reached from s with f (marker \"S reached from s\")? For the
+ *   second, the run may fork once, at any moment (`start = state; start_flags = flags`),
+ *   and go on from there. Which transition fires depends only on the state, the flags and
+ *   the stimulus, so what is reachable from a configuration depends only on its state and
+ *   flags: at the fork the hand is emptied and no longer tracked. The property holds when
+ *   every reached (s, f) has its marker \"S reached from s\" reached.
 ";
 
 /// Exports `machine` (compiled against `catalog`) as a Promela model.
@@ -166,12 +171,15 @@ impl Promela {
                 PropertyKind::Never { .. } => !self.markers.iter().zip(&reached).any(|(m, &r)| {
                     r && matches!(m, Marker::Violates { property, .. } if *property == p)
                 }),
-                PropertyKind::AlwaysReaches { .. } => (0..machine.states.len()).all(|s| {
-                    !reached_marker(Marker::Reached(StateId(s)))
-                        || reached_marker(Marker::Reaches {
+                PropertyKind::AlwaysReaches { .. } => self.markers.iter().all(|m| match *m {
+                    Marker::Reached(from, flags) if reached_marker(*m) => {
+                        reached_marker(Marker::Reaches {
                             property: p,
-                            from: StateId(s),
+                            from,
+                            flags,
                         })
+                    }
+                    _ => true,
                 }),
             })
             .collect())
@@ -275,7 +283,9 @@ impl<'a> Model<'a> {
              byte event = NO_EVENT;   /* the stimulus being handled ... */\n\
              int gazed = NONE;   /* ... its gazed object's bits */\n\
              short klass = NONE;   /* ... and class (NONE: uncatalogued) */\n\
-             short start = NONE;   /* where the run forked (always reaches) */\n\n\
+             short start = NONE;   /* where the run forked (always reaches) */\n\
+             int flags = 0;   /* the flags set, bit i = flag i */\n\
+             int start_flags = 0;   /* ... and the flags set when it forked */\n\n\
              /* The hand changes only before the fork: after it, only states matter. */\n\
              inline take(bits) {{\n  if\n  :: start == NONE -> held = bits\n  \
              :: else -> skip\n  fi\n}}\n\n\
@@ -380,14 +390,20 @@ impl<'a> Model<'a> {
             m.state_code(s)
         );
         self.line(2, "atomic {");
-        let reached = self.mark(Marker::Reached(s));
-        self.line(
-            4,
-            &format!(
-                "if :: start == NONE -> {} :: else -> skip fi;",
-                marker(reached, &format!("{name} reached"))
-            ),
-        );
+        self.line(4, "if");
+        for flags in self.valuations() {
+            let reached = self.mark(Marker::Reached(s, flags));
+            let line = format!(
+                ":: start == NONE{} -> {}",
+                self.flags_are("flags", flags),
+                marker(
+                    reached,
+                    &format!("{name}{} reached", self.with_flags(flags))
+                )
+            );
+            self.line(4, &line);
+        }
+        self.line(4, ":: else -> skip\n    fi;");
         self.reaches_markers(s);
         let outgoing: Vec<TransitionId> = m.outgoing(s);
         let entry_guards: Vec<String> = outgoing
@@ -400,7 +416,7 @@ impl<'a> Model<'a> {
         self.line(
             4,
             &format!(
-                ":: start == NONE -> start = S_{name}; held = NOTHING; goto at_{name}   /* fork */"
+                ":: start == NONE -> start = S_{name}; start_flags = flags; held = NOTHING; goto at_{name}   /* fork */"
             ),
         );
         if entry_guards.is_empty() {
@@ -441,20 +457,28 @@ impl<'a> Model<'a> {
             );
             for from in 0..m.states.len() {
                 let from = StateId(from);
-                let mark = self.mark(Marker::Reaches { property: p, from });
-                let line = format!(
-                    ":: start == S_{} -> {}",
-                    self.state_name(from),
-                    marker(
-                        mark,
-                        &format!(
-                            "{} reached from {}",
-                            self.state_name(s),
-                            self.state_name(from)
+                for flags in self.valuations() {
+                    let mark = self.mark(Marker::Reaches {
+                        property: p,
+                        from,
+                        flags,
+                    });
+                    let line = format!(
+                        ":: start == S_{}{} -> {}",
+                        self.state_name(from),
+                        self.flags_are("start_flags", flags),
+                        marker(
+                            mark,
+                            &format!(
+                                "{} reached from {}{}",
+                                self.state_name(s),
+                                self.state_name(from),
+                                self.with_flags(flags)
+                            )
                         )
-                    )
-                );
-                self.line(4, &line);
+                    );
+                    self.line(4, &line);
+                }
             }
             self.line(4, ":: else -> skip\n    fi;");
         }
@@ -495,9 +519,45 @@ impl<'a> Model<'a> {
                 None => {}
             }
         }
+        if t.set != Flags::NONE || t.clear != Flags::NONE {
+            let keep = !t.clear.0 & self.all_flags();
+            let changes = m.describe_flags(Flags(t.set.0 | t.clear.0));
+            self.line(
+                7,
+                &format!("flags = (flags & {keep}) | {};   /* {changes} */", t.set.0),
+            );
+        }
         let to = self.state_name(t.to).to_string();
         self.line(7, &format!("state = S_{to}; done(); goto at_{to}"));
         self.line(4, ":: else ->");
+    }
+
+    /// Every combination of the machine's flags (just `NONE` without flags).
+    fn valuations(&self) -> Vec<Flags> {
+        (0..=self.all_flags()).map(Flags).collect()
+    }
+
+    /// The bits of all the machine's flags.
+    fn all_flags(&self) -> u32 {
+        (1u32 << self.machine.flags.len()) - 1
+    }
+
+    /// ` && VARIABLE == N` for a machine with flags, nothing for one without.
+    fn flags_are(&self, variable: &str, flags: Flags) -> String {
+        if self.machine.flags.is_empty() {
+            String::new()
+        } else {
+            format!(" && {variable} == {}", flags.0)
+        }
+    }
+
+    /// ` [a, b]` for a set of flags with some set, nothing for none.
+    fn with_flags(&self, flags: Flags) -> String {
+        if flags == Flags::NONE {
+            String::new()
+        } else {
+            format!(" [{}]", self.machine.describe_flags(flags))
+        }
     }
 
     /// The markers (and assertions) of the `never` properties that `id` can violate.
@@ -552,6 +612,7 @@ impl<'a> Model<'a> {
             Trigger::GraspLost => "event == GRASP_LOST".to_string(),
             Trigger::ActionFailed => "event == ACTION_FAILED".to_string(),
             Trigger::Entry => "event == ENTRY".to_string(),
+            Trigger::OtherIntent => "event == INTENT".to_string(),
         };
         match &t.guard {
             Some(g) => format!("{trigger} && {}", self.guard(Some(g))),
@@ -573,6 +634,7 @@ impl<'a> Model<'a> {
                     .map_or("?", |i| i.name.as_str());
                 format!("klass == C_{name}")
             }
+            Guard::Flag(f) => format!("(flags & {}) != 0", 1u32 << f.0),
             Guard::Not(g) => format!("!({})", self.guard(Some(g))),
             Guard::All(gs) => join(gs.iter().map(|g| self.guard(Some(g))), " && "),
             Guard::Any(gs) => join(gs.iter().map(|g| self.guard(Some(g))), " || "),
@@ -625,7 +687,7 @@ mod tests {
     fn model() -> Promela {
         Promela {
             text: String::new(),
-            markers: vec![Marker::Reached(StateId(0))],
+            markers: vec![Marker::Reached(StateId(0), Flags::NONE)],
         }
     }
 
@@ -640,6 +702,7 @@ mod tests {
             states: vec![],
             initial: StateId(0),
             kinds: vec![],
+            flags: vec![],
             classes: vec![],
             transitions: vec![],
             ignores: vec![],

@@ -2,10 +2,12 @@
 //! entering one state) and ignore conflicts (E043: a transition fires where an `ignore` says
 //! nothing happens).
 //!
-//! The transitions that fire together on one (state, stimulus) are a conflict group; each
-//! group is reported once, with its first witness and all its members (the first is the one
-//! taken), however many states and stimuli it fires on. Groups are the domain's firing lists,
-//! so the memory is linear in the domain's index, never in pairs of transitions.
+//! The transitions that fire together on one (state, flags, stimulus) are a conflict group;
+//! each group is reported once, with its first witness and all its members (the first is the
+//! one taken), however many states and stimuli it fires on. A (state, stimulus) whose
+//! transitions test no flag is looked at once; one whose do, once per set of flags the state
+//! is reached with. Groups are sublists of the domain's firing lists, so the memory is linear
+//! in the domain's index and the explored configurations, never in pairs of transitions.
 
 use std::collections::hash_map::Entry;
 use std::collections::{HashMap, HashSet};
@@ -14,9 +16,10 @@ use foldhash::fast::FixedState;
 
 use crate::grammar::Diagnostic;
 use crate::machine::codes;
-use crate::machine::model::{StateId, TransitionId};
+use crate::machine::model::{Flags, StateId, TransitionId};
 
 use super::domain::Domain;
+use super::explore::Space;
 
 /// Where a conflict group was first seen, and on how many more (state, stimulus) it fires.
 struct Group {
@@ -27,17 +30,21 @@ struct Group {
 /// The conflict groups found, keyed by their members (in declaration order, as the domain
 /// lists them), and the order they were found in.
 #[derive(Default)]
-struct Groups<'d> {
-    groups: HashMap<&'d [TransitionId], Group, FixedState>,
-    order: Vec<&'d [TransitionId]>,
+struct Groups {
+    groups: HashMap<Vec<TransitionId>, Group, FixedState>,
+    order: Vec<Vec<TransitionId>>,
 }
 
-impl<'d> Groups<'d> {
-    fn see(&mut self, members: &'d [TransitionId], witness: impl FnOnce() -> String) {
-        match self.groups.entry(members) {
+impl Groups {
+    fn see(&mut self, members: &[TransitionId], witness: impl FnOnce() -> String) {
+        if let Some(group) = self.groups.get_mut(members) {
+            group.more += 1;
+            return;
+        }
+        match self.groups.entry(members.to_vec()) {
             Entry::Occupied(mut group) => group.get_mut().more += 1,
             Entry::Vacant(slot) => {
-                self.order.push(members);
+                self.order.push(members.to_vec());
                 slot.insert(Group {
                     witness: witness(),
                     more: 0,
@@ -48,50 +55,68 @@ impl<'d> Groups<'d> {
 }
 
 /// Runs the determinism checks.
-pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
+pub fn check(domain: &Domain, space: &Space, diags: &mut Vec<Diagnostic>) {
     let machine = domain.machine;
     let mut groups = Groups::default();
     let mut conflicts: HashSet<(TransitionId, usize), FixedState> = HashSet::default();
+    let mut firing = Vec::new();
     for s in 0..machine.states.len() {
         let state = StateId(s);
-        let name = &machine.states[s].name;
         let entries = domain.entries(state);
         if entries.len() > 1 {
+            let name = &machine.states[s].name;
             groups.see(entries, || format!("on entering `{name}`"));
         }
         if !entries.is_empty() {
             // A transient state takes no stimulus; its other transitions are dead (W005).
             continue;
         }
+        let valuations = space.valuations(state);
         for k in 0..domain.stimuli.len() {
-            let firing = domain.firing(state, k);
-            let observation = || domain.stimuli[k].describe(machine);
-            if firing.len() > 1 {
-                groups.see(firing, || format!("in `{name}`, {}", observation()));
-            }
-            let Some(&fired) = firing.first() else {
-                continue;
+            let depends = domain.depends_on_flags(state, k);
+            let each = if depends {
+                valuations
+            } else {
+                &valuations[..1]
             };
-            for &ignore in domain.ignored(state, k) {
-                if conflicts.insert((fired, ignore)) {
-                    diags.push(
-                        Diagnostic::error(
-                            codes::IGNORE_CONFLICT,
-                            machine.ignores[ignore].span.clone(),
-                            format!(
-                                "in `{name}`, {} is ignored here but fires a transition",
-                                observation()
+            for &flags in each {
+                firing.clear();
+                firing.extend(domain.firing_with(state, k, flags));
+                let shown = if depends { flags } else { Flags::NONE };
+                let name = || machine.describe_state(state, shown);
+                let observation = || domain.stimuli[k].describe(machine);
+                if firing.len() > 1 {
+                    groups.see(&firing, || format!("in `{}`, {}", name(), observation()));
+                }
+                let Some(&fired) = firing.first() else {
+                    continue;
+                };
+                for ignore in domain.ignored(state, k, flags) {
+                    if machine.ignores[ignore].is_catch_all() {
+                        // `ignore any other intent` applies only where nothing fires.
+                        continue;
+                    }
+                    if conflicts.insert((fired, ignore)) {
+                        diags.push(
+                            Diagnostic::error(
+                                codes::IGNORE_CONFLICT,
+                                machine.ignores[ignore].span.clone(),
+                                format!(
+                                    "in `{}`, {} is ignored here but fires a transition",
+                                    name(),
+                                    observation()
+                                ),
+                            )
+                            .with_primary_label("says this stimulus changes nothing")
+                            .with_label(
+                                machine.transitions[fired.0].span.clone(),
+                                "but this transition fires",
+                            )
+                            .with_help(
+                                "narrow the `ignore` (or the transition) so they do not overlap",
                             ),
-                        )
-                        .with_primary_label("says this stimulus changes nothing")
-                        .with_label(
-                            machine.transitions[fired.0].span.clone(),
-                            "but this transition fires",
-                        )
-                        .with_help(
-                            "narrow the `ignore` (or the transition) so they do not overlap",
-                        ),
-                    );
+                        );
+                    }
                 }
             }
         }

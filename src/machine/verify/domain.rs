@@ -1,9 +1,11 @@
 //! The finite domain every check ranges over: the stimuli, the concrete held-bit values, and
-//! an index of which transitions fire (and which `ignore`s apply) per (state, stimulus).
-//! Built once in time linear in (transitions × sources × stimuli).
+//! an index of which transitions may fire (and which `ignore`s may apply) per (state,
+//! stimulus). Built once in time linear in (transitions × sources × stimuli). Whether a
+//! transition whose condition tests a flag fires is decided per configuration, from its
+//! flags ([`Domain::fire`], [`Domain::firing_with`]); the others are decided here once.
 
 use crate::catalog::{AffordanceSet, Catalog};
-use crate::machine::model::{Held, Machine, StateId, Stimulus, TransitionId};
+use crate::machine::model::{Flags, Held, Machine, StateId, Stimulus, TransitionId};
 
 use super::plan::{Plan, UserState};
 
@@ -16,10 +18,17 @@ pub struct Domain<'m> {
     pub machine: &'m Machine,
     /// The stimuli, index = stimulus id.
     pub stimuli: Vec<Stimulus>,
-    /// Firing transitions per slot `state * stimuli.len() + stimulus`, in declaration order.
+    /// Transitions that may fire per slot `state * stimuli.len() + stimulus`, in declaration
+    /// order (those whose condition tests no flag do fire).
     firing: Table<TransitionId>,
-    /// Covering `ignore`s per slot `state * stimuli.len() + stimulus`.
+    /// `ignore`s that may cover per slot `state * stimuli.len() + stimulus`.
     ignored: Table<usize>,
+    /// Per transition: its condition tests a flag.
+    tests_flags: Vec<bool>,
+    /// Per `ignore`: its condition tests a flag.
+    ignore_tests_flags: Vec<bool>,
+    /// Per slot: some transition or `ignore` of it tests a flag.
+    slot_tests_flags: Vec<bool>,
     /// Entry transitions that fire on entering each state (slot = state), in order.
     entries: Table<TransitionId>,
     /// The concrete held values each state's pattern admits.
@@ -43,7 +52,7 @@ impl<'m> Domain<'m> {
         for (t, transition) in machine.transitions.iter().enumerate() {
             let id = TransitionId(t);
             let fires: Vec<usize> = (0..k)
-                .filter(|&j| transition.fires_on(&stimuli[j]))
+                .filter(|&j| transition.may_fire_on(&stimuli[j]))
                 .collect();
             let on_entry = transition.fires_on_entry();
             for from in &transition.from {
@@ -55,7 +64,14 @@ impl<'m> Domain<'m> {
         }
         let mut ignored = Vec::new();
         for (i, ignore) in machine.ignores.iter().enumerate() {
-            for j in (0..k).filter(|&j| ignore.covers(&stimuli[j])) {
+            let may_cover = |stimulus: &Stimulus| {
+                ignore.trigger.raised_by(stimulus)
+                    && ignore
+                        .guard
+                        .as_ref()
+                        .is_none_or(|g| g.for_class(stimulus.class()) != Some(false))
+            };
+            for j in (0..k).filter(|&j| may_cover(&stimuli[j])) {
                 ignored.extend(ignore.from.iter().map(|from| (from.0 * k + j, i)));
             }
         }
@@ -76,10 +92,31 @@ impl<'m> Domain<'m> {
             .iter()
             .map(|t| Plan::new(t, catalog))
             .collect();
+        let tests_flags: Vec<bool> = machine
+            .transitions
+            .iter()
+            .map(|t| t.tests_flags())
+            .collect();
+        let ignore_tests_flags: Vec<bool> = machine
+            .ignores
+            .iter()
+            .map(|i| i.guard.as_ref().is_some_and(|g| g.flags() != Flags::NONE))
+            .collect();
+        let firing = Table::new(slots, firing);
+        let ignored = Table::new(slots, ignored);
+        let slot_tests_flags = (0..slots)
+            .map(|slot| {
+                firing.get(slot).iter().any(|t| tests_flags[t.0])
+                    || ignored.get(slot).iter().any(|&i| ignore_tests_flags[i])
+            })
+            .collect();
         Domain {
             machine,
-            firing: Table::new(slots, firing),
-            ignored: Table::new(slots, ignored),
+            firing,
+            ignored,
+            tests_flags,
+            ignore_tests_flags,
+            slot_tests_flags,
             entries: Table::new(machine.states.len(), entries),
             held,
             stimuli,
@@ -87,19 +124,57 @@ impl<'m> Domain<'m> {
         }
     }
 
-    /// Every transition that fires in `state` on stimulus `k`, in declaration order.
+    /// Every transition that may fire in `state` on stimulus `k` with some flags, in
+    /// declaration order.
     pub fn firing(&self, state: StateId, k: usize) -> &[TransitionId] {
         self.firing.get(state.0 * self.stimuli.len() + k)
     }
 
-    /// The transition that fires (the first), as [`Machine::fire`] chooses it.
-    pub fn fire(&self, state: StateId, k: usize) -> Option<TransitionId> {
-        self.firing(state, k).first().copied()
+    /// True when which transitions fire (or which `ignore`s cover) in `state` on stimulus `k`
+    /// depends on the flags.
+    pub fn depends_on_flags(&self, state: StateId, k: usize) -> bool {
+        self.slot_tests_flags[state.0 * self.stimuli.len() + k]
     }
 
-    /// The `ignore` declarations covering stimulus `k` in `state`.
-    pub fn ignored(&self, state: StateId, k: usize) -> &[usize] {
-        self.ignored.get(state.0 * self.stimuli.len() + k)
+    /// True when transition `t`, listed in a firing slot of stimulus `k`, fires with `flags`.
+    fn fires(&self, t: TransitionId, k: usize, flags: Flags) -> bool {
+        !self.tests_flags[t.0] || self.machine.transitions[t.0].fires_on(&self.stimuli[k], flags)
+    }
+
+    /// Every transition that fires in `state` with `flags` on stimulus `k`, in order.
+    pub fn firing_with(
+        &self,
+        state: StateId,
+        k: usize,
+        flags: Flags,
+    ) -> impl Iterator<Item = TransitionId> + '_ {
+        self.firing(state, k)
+            .iter()
+            .copied()
+            .filter(move |&t| self.fires(t, k, flags))
+    }
+
+    /// The transition that fires (the first), as [`Machine::fire`] chooses it.
+    pub fn fire(&self, state: StateId, k: usize, flags: Flags) -> Option<TransitionId> {
+        self.firing_with(state, k, flags).next()
+    }
+
+    /// The `ignore` declarations covering stimulus `k` in `state` with `flags` (the catch-all
+    /// among them; it applies where no transition fires).
+    pub fn ignored(
+        &self,
+        state: StateId,
+        k: usize,
+        flags: Flags,
+    ) -> impl Iterator<Item = usize> + '_ {
+        self.ignored
+            .get(state.0 * self.stimuli.len() + k)
+            .iter()
+            .copied()
+            .filter(move |&i| {
+                !self.ignore_tests_flags[i]
+                    || self.machine.ignores[i].covers(&self.stimuli[k], flags)
+            })
     }
 
     /// Every entry transition that fires on entering `state`, in declaration order.
@@ -130,9 +205,9 @@ impl<'m> Domain<'m> {
         }
     }
 
-    /// Describes a concrete configuration, e.g. `` `vessel` holding cup bits (G P) ``.
-    pub fn describe_config(&self, state: StateId, held: HeldValue) -> String {
-        let name = &self.machine.states[state.0].name;
+    /// Describes a concrete configuration, e.g. `` `vessel [poured]` holding an object (G P) ``.
+    pub fn describe_config(&self, state: StateId, held: HeldValue, flags: Flags) -> String {
+        let name = self.machine.describe_state(state, flags);
         match held {
             None => format!("`{name}`"),
             Some(bits) => format!(

@@ -1,17 +1,19 @@
-//! The reachable concrete configurations (state, held bits), found by one breadth-first
-//! search from the initial state, with the edges between them and a shortest path to each.
+//! The reachable concrete configurations (state, held bits, flags), found by one
+//! breadth-first search from the initial state (no flag set), with the edges between them and
+//! a shortest path to each.
 //!
 //! In a state that waits for the user, every stimulus of the domain may arrive; the first
 //! firing transition is taken (no transition: nothing changes, no edge). A transient state
 //! takes its entry transition and nothing else. The held bits after a step are what the
-//! plan leaves in the hand ([`super::plan::Plan::apply`]).
+//! plan leaves in the hand ([`super::plan::Plan::apply`]); the flags after it are the
+//! transition's `set` and `clear` applied to those before.
 
 use std::collections::{HashMap, VecDeque};
 
 use foldhash::fast::FixedState;
 
 use crate::grammar::TraceStep;
-use crate::machine::model::{StateId, TransitionId};
+use crate::machine::model::{Flags, StateId, TransitionId};
 
 use super::domain::{Domain, HeldValue};
 
@@ -22,6 +24,8 @@ pub struct Config {
     pub state: StateId,
     /// What the hand holds.
     pub held: HeldValue,
+    /// The flags set.
+    pub flags: Flags,
 }
 
 /// What drove a step.
@@ -55,6 +59,8 @@ pub struct Space {
     pub edges: Vec<Edge>,
     /// The edge by which each configuration was first reached (`None` for initial ones).
     parent: Vec<Option<usize>>,
+    /// The flags each state is reached with, ascending; `[NONE]` for an unreachable state.
+    valuations: Vec<Vec<Flags>>,
 }
 
 impl Space {
@@ -65,6 +71,7 @@ impl Space {
             configs: Vec::new(),
             edges: Vec::new(),
             parent: Vec::new(),
+            valuations: Vec::new(),
         };
         let mut index: HashMap<Config, usize, FixedState> = HashMap::default();
         let mut queue = VecDeque::new();
@@ -72,6 +79,7 @@ impl Space {
             let config = Config {
                 state: machine.initial,
                 held,
+                flags: Flags::NONE,
             };
             space.visit(config, None, &mut index, &mut queue);
         }
@@ -84,7 +92,7 @@ impl Space {
                 steps.push((Cause::Entry, entry));
             } else {
                 for k in 0..domain.stimuli.len() {
-                    if let Some(t) = domain.fire(config.state, k) {
+                    if let Some(t) = domain.fire(config.state, k, config.flags) {
                         steps.push((Cause::Stimulus(k), t));
                     }
                 }
@@ -95,9 +103,11 @@ impl Space {
                     Cause::Entry => None,
                 };
                 let (end, _) = domain.plans[t.0].apply(start, stimulus);
+                let transition = &machine.transitions[t.0];
                 let next = Config {
-                    state: machine.transitions[t.0].to,
+                    state: transition.to,
                     held: end.held,
+                    flags: config.flags.updated(transition.set, transition.clear),
                 };
                 let edge = space.edges.len();
                 let to = space.visit(next, Some(edge), &mut index, &mut queue);
@@ -109,7 +119,25 @@ impl Space {
                 });
             }
         }
+        let mut valuations = vec![Vec::new(); machine.states.len()];
+        for c in &space.configs {
+            valuations[c.state.0].push(c.flags);
+        }
+        for flags in &mut valuations {
+            flags.sort_unstable();
+            flags.dedup();
+            if flags.is_empty() {
+                flags.push(Flags::NONE);
+            }
+        }
+        space.valuations = valuations;
         space
+    }
+
+    /// The flags `state` is reached with, ascending (`[NONE]` when it is unreachable): the
+    /// task memories the checks of a state range over.
+    pub fn valuations(&self, state: StateId) -> &[Flags] {
+        &self.valuations[state.0]
     }
 
     fn visit(
@@ -176,14 +204,15 @@ impl Space {
     pub fn step(&self, domain: &Domain, edge: &Edge) -> TraceStep {
         let machine = domain.machine;
         let transition = &machine.transitions[edge.transition.0];
+        let (from, to) = (self.configs[edge.from], self.configs[edge.to]);
         TraceStep {
-            from: machine.states[self.configs[edge.from].state.0].name.clone(),
+            from: machine.describe_state(from.state, from.flags),
             observation: match edge.cause {
                 Cause::Stimulus(k) => domain.stimuli[k].describe(machine),
                 Cause::Entry => "entry".to_string(),
             },
             actions: machine.describe_actions(edge.transition),
-            to: machine.states[transition.to.0].name.clone(),
+            to: machine.describe_state(to.state, to.flags),
             span: Some(transition.span.clone()),
         }
     }

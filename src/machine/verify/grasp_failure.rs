@@ -6,10 +6,11 @@ use crate::machine::codes;
 use crate::machine::model::{Held, StateId, Stimulus};
 
 use super::domain::Domain;
+use super::explore::Space;
 use super::state_name_span;
 
 /// Runs the grasp-failure check on every state that holds an object and waits for stimuli.
-pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
+pub fn check(domain: &Domain, space: &Space, diags: &mut Vec<Diagnostic>) {
     let machine = domain.machine;
     let initial = machine.initial;
     let initial_name = &machine.states[initial.0].name;
@@ -34,8 +35,15 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
             )
             .with_primary_label(label)
         };
-        let Some(first) = domain.fire(id, lost) else {
-            let why = if domain.ignored(id, lost).is_empty() {
+        // The first set of flags the state is reached with whose grasp_lost goes nowhere, or
+        // else the first whose failure path goes wrong.
+        let fired: Vec<_> = space
+            .valuations(id)
+            .iter()
+            .map(|&flags| (flags, domain.fire(id, lost, flags)))
+            .collect();
+        if let Some(&(flags, _)) = fired.iter().find(|(_, t)| t.is_none()) {
+            let why = if domain.ignored(id, lost, flags).next().is_none() {
                 "grasp_lost is not handled here"
             } else {
                 "grasp_lost is ignored here"
@@ -44,18 +52,23 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
                 "add `on grasp_lost from {name} to ...` leading (through entry transitions) to `{initial_name}`"
             )));
             continue;
-        };
-        // Follow the entry chain from the failure transition's target.
-        let mut at = machine.transitions[first.0].to;
-        let mut seen = vec![false; machine.states.len()];
-        while at != initial && !seen[at.0] {
-            seen[at.0] = true;
-            match domain.entry(at) {
-                Some(t) => at = machine.transitions[t.0].to,
-                None => break,
-            }
         }
-        if at != initial {
+        // Follow the entry chain from each failure transition's target.
+        let mut transitions: Vec<_> = fired.iter().filter_map(|(_, t)| *t).collect();
+        transitions.dedup();
+        let stops = transitions.into_iter().find_map(|first| {
+            let mut at = machine.transitions[first.0].to;
+            let mut seen = vec![false; machine.states.len()];
+            while at != initial && !seen[at.0] {
+                seen[at.0] = true;
+                match domain.entry(at) {
+                    Some(t) => at = machine.transitions[t.0].to,
+                    None => break,
+                }
+            }
+            (at != initial).then_some((first, at))
+        });
+        if let Some((first, at)) = stops {
             let target = &machine.states[machine.transitions[first.0].to.0].name;
             let end = &machine.states[at.0].name;
             diags.push(

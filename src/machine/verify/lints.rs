@@ -31,6 +31,7 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
     }
     // Bucket states by the concrete user states they match (linear in states × objects);
     // each state is reported once, against the first earlier state it shares a bucket with.
+    unused_flags(domain, diags);
     let mut buckets: HashMap<UserState, StateId, FixedState> = HashMap::default();
     for s in 0..machine.states.len() {
         let state = StateId(s);
@@ -61,6 +62,43 @@ pub fn check(domain: &Domain, diags: &mut Vec<Diagnostic>) {
             .with_help(
                 "make their grip or held patterns disjoint, so an observed hand names one state",
             ),
+        );
+    }
+}
+
+/// W010: a flag no condition tests, or one no transition sets.
+fn unused_flags(domain: &Domain, diags: &mut Vec<Diagnostic>) {
+    let machine = domain.machine;
+    let guards = machine
+        .transitions
+        .iter()
+        .filter_map(|t| t.guard.as_ref())
+        .chain(machine.ignores.iter().filter_map(|i| i.guard.as_ref()));
+    let tested = guards.fold(0, |acc, g| acc | g.flags().0);
+    let set = machine.transitions.iter().fold(0, |acc, t| acc | t.set.0);
+    for (i, flag) in machine.flags.iter().enumerate() {
+        let bit = 1u32 << i;
+        let (label, help) = if tested & bit == 0 {
+            (
+                "no condition tests this flag",
+                "test it in a `when` condition, or delete it",
+            )
+        } else if set & bit == 0 {
+            (
+                "no transition sets this flag, so a condition on it never holds",
+                "add `set` to the transition that completes this step of the task",
+            )
+        } else {
+            continue;
+        };
+        diags.push(
+            Diagnostic::warning(
+                codes::UNUSED_FLAG,
+                flag.span.clone(),
+                format!("flag `{}` changes nothing", flag.name),
+            )
+            .with_primary_label(label)
+            .with_help(help),
         );
     }
 }

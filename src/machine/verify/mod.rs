@@ -72,7 +72,7 @@ pub struct Verification {
 /// The size of the explored state space: what the verifier's time grows with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Explored {
-    /// Reachable concrete configurations (state, held bits).
+    /// Reachable concrete configurations (state, held bits, flags).
     pub configurations: usize,
     /// Steps between them (one per configuration and stimulus that fires a transition).
     pub edges: usize,
@@ -101,10 +101,10 @@ pub fn verify(machine: &Machine, catalog: &Catalog, options: &VerifyOptions) -> 
     let space = Space::explore(&domain);
     let mut diagnostics = Vec::new();
     reachability::check(&domain, &space, &mut diagnostics);
-    determinism::check(&domain, &mut diagnostics);
-    coverage::check(&domain, &mut diagnostics);
+    determinism::check(&domain, &space, &mut diagnostics);
+    coverage::check(&domain, &space, &mut diagnostics);
     plans::check(&domain, &mut diagnostics);
-    grasp_failure::check(&domain, &mut diagnostics);
+    grasp_failure::check(&domain, &space, &mut diagnostics);
     lints::check(&domain, &mut diagnostics);
     rotation::check(machine, catalog, &mut diagnostics);
     let properties = properties::check(&domain, &space, &mut diagnostics);

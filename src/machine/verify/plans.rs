@@ -4,7 +4,7 @@
 
 use crate::grammar::Diagnostic;
 use crate::machine::codes;
-use crate::machine::model::{Held, StateId, Transition, TransitionId, Trigger};
+use crate::machine::model::{Flags, Held, StateId, Transition, TransitionId, Trigger};
 
 use super::domain::{Domain, HeldValue};
 use super::plan::{UserState, describe_user_state};
@@ -113,7 +113,7 @@ fn arm_needs_intent(transition: &Transition, diags: &mut Vec<Diagnostic>) {
     let event = match transition.trigger {
         Trigger::GraspLost => "grasp_lost",
         Trigger::ActionFailed => "action_failed",
-        Trigger::Entry | Trigger::Intent { .. } => "entry",
+        Trigger::Entry | Trigger::Intent { .. } | Trigger::OtherIntent => "entry",
     };
     diags.push(
         Diagnostic::error(
@@ -132,7 +132,7 @@ fn arm_needs_intent(transition: &Transition, diags: &mut Vec<Diagnostic>) {
 
 /// `in `vessel` holding an object (G P), on intent at bowl (!G !P),`
 fn witness(domain: &Domain, from: StateId, held: HeldValue, k: Option<usize>) -> String {
-    let config = domain.describe_config(from, held);
+    let config = domain.describe_config(from, held, Flags::NONE);
     match k {
         Some(k) => format!(
             "from {config} on {},",

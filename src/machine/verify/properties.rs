@@ -96,7 +96,7 @@ fn never(domain: &Domain, space: &Space, property: &Property) -> Option<Diagnost
             format!(
                 "property `{}` is violated: in {}, {observation} runs `{action}`",
                 written(property),
-                domain.describe_config(config.state, config.held)
+                domain.describe_config(config.state, config.held, config.flags)
             ),
         )
         .with_primary_label(format!("violated after {} step(s)", trace.len()))
@@ -128,7 +128,7 @@ fn always_reaches(
             format!(
                 "property `{}` is violated: from {}, `{name}` can no longer be reached",
                 written(property),
-                domain.describe_config(config.state, config.held)
+                domain.describe_config(config.state, config.held, config.flags)
             ),
         )
         .with_primary_label(format!("violated after {} step(s)", trace.len()))

@@ -51,7 +51,7 @@ pub fn check(domain: &Domain, space: &Space, diags: &mut Vec<Diagnostic>) {
                 )
                 .with_primary_label(format!(
                     "in {}, no stimulus sequence leads to `{initial}`",
-                    domain.describe_config(config.state, config.held)
+                    domain.describe_config(config.state, config.held, config.flags)
                 ))
                 .with_help(format!(
                     "add a transition from `{name}` (or a state it leads to) toward `{initial}`; \

@@ -9,7 +9,7 @@ use super::perception::{point, quaternion};
 use crate::engine::{
     ArmStatus, Event, EventKind, FaultReason, GloveStatus, Input, Pose, Primitive,
 };
-use crate::machine::{Machine, StateId, Trigger};
+use crate::machine::{Flags, Machine, StateId, Trigger};
 use crate::perception::grasp::GloveReading;
 
 /// A tool pose.
@@ -50,12 +50,18 @@ pub fn state_name(machine: &Machine, state: StateId) -> String {
         .map_or_else(|| "?".to_string(), |s| s.name.clone())
 }
 
-/// An event; `state` is the machine's state after it.
-pub fn engine_event(event: &Event, machine: &Machine, state: StateId) -> gg::EngineEvent {
+/// An event; `state` and `flags` are the machine's after it (the state is written with its
+/// flags, `idle [served]`).
+pub fn engine_event(
+    event: &Event,
+    machine: &Machine,
+    state: StateId,
+    flags: Flags,
+) -> gg::EngineEvent {
     gg::EngineEvent {
         header: Header::at(event.time_s, frames::BASE),
         kind: kind_name(&event.kind).to_string(),
-        state: state_name(machine, state),
+        state: machine.describe_state(state, flags),
         text: describe(&event.kind, machine),
         detail: format!("{:?}", event.kind),
     }
@@ -101,8 +107,12 @@ pub fn describe(kind: &EventKind, machine: &Machine) -> String {
         EventKind::PlanStarted { steps, .. } => format!("plan of {steps} steps"),
         EventKind::StepStarted { index, action, .. } => format!("step {index} ({action})"),
         EventKind::StepFinished { index } => format!("step {index} done"),
-        EventKind::PlanFinished { state, .. } => format!("plan done in {}", name(*state)),
-        EventKind::Entered { state } => format!("entered {}", name(*state)),
+        EventKind::PlanFinished { state, flags, .. } => {
+            format!("plan done in {}", machine.describe_state(*state, *flags))
+        }
+        EventKind::Entered { state, flags } => {
+            format!("entered {}", machine.describe_state(*state, *flags))
+        }
         EventKind::IntentIgnored { reason } => format!("intent ignored: {reason:?}"),
         EventKind::Fault { reason } => format!("fault: {reason:?}"),
         EventKind::Recovery { transition, .. } => match machine.transitions.get(transition.0) {
@@ -147,7 +157,7 @@ pub fn transition(event: &Event, machine: &Machine) -> Option<gg::Transition> {
             Trigger::Intent { .. } => "intent",
             Trigger::GraspLost => "grasp_lost",
             Trigger::ActionFailed => "action_failed",
-            Trigger::Entry => "entry",
+            Trigger::Entry | Trigger::OtherIntent => "entry",
         }
         .to_string(),
         actions: t.actions.iter().map(|a| a.name.clone()).collect(),
@@ -227,12 +237,13 @@ pub struct Devices {
     pub reading: GloveReading,
 }
 
-/// The devices and the machine's state at `time_s`.
+/// The devices and the machine's state (written with its flags) at `time_s`.
 pub fn robot_state(
     time_s: f64,
     devices: &Devices,
     machine: &Machine,
     state: StateId,
+    flags: Flags,
 ) -> gg::RobotState {
     let (arm_status, arm_fault) = match devices.arm {
         ArmStatus::Steady => (gg::RobotState::ARM_STEADY, String::new()),
@@ -253,7 +264,7 @@ pub fn robot_state(
         glove_status,
         glove_fault,
         glove: (&devices.reading).into(),
-        machine_state: state_name(machine, state),
+        machine_state: machine.describe_state(state, flags),
         machine_code: machine.state_code(state),
     }
 }

@@ -105,7 +105,7 @@ impl Builder {
                 }
                 Item::State(id)
             }
-            Violation::UncheckedProperty => return,
+            Violation::UncheckedProperty | Violation::FlagGuard => return,
         };
         self.b.injected.push((violation, item));
     }
