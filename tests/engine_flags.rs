@@ -73,11 +73,7 @@ fn the_cup_waits_until_the_fruit_is_in_the_bowl() {
     // Recorded messages name the state with its flags.
     let message = engine_event(entered, machine, idle, in_bowl());
     assert_eq!(message.state, "idle [fruit_in_bowl]");
-    assert!(
-        message.text.ends_with("idle [fruit_in_bowl]"),
-        "{}",
-        message.text
-    );
+    assert_eq!(message.text, "plan done, now idle (001) [fruit_in_bowl]");
 
     world.intent_at(1); // now the cup
     world.settle(20.0);
