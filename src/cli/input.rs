@@ -24,38 +24,42 @@ pub struct CatalogArgs {
 }
 
 impl CatalogArgs {
-    /// Reads and compiles `grammar` against the catalogue named by the flags, or found from
-    /// the repository layout beside it (see [`find_objects`]), or else the shipped one built
-    /// into the program (so that a grammar checks from any folder).
-    pub fn compile(&self, grammar: &Path) -> Result<Compiled, LoadError> {
-        let objects = match self.objects.clone().or_else(|| find_objects(grammar)) {
-            Some(objects) => objects,
-            None if self.actions.is_none() => {
-                return compile_with(&read(grammar)?, super::shipped::catalog);
-            }
-            None => {
-                let empty = SourceFile::new("objects.yaml", "");
-                let missing = Diagnostic::error(
-                    "E029",
-                    empty.span(0, 0),
-                    "cannot find `objects.yaml` beside the grammar's directory or in the \
-                     current directory or above",
-                )
-                .with_help("pass `--objects FILE` with `--actions DIR`");
-                return Err(LoadError::catalog(grammar, vec![missing]));
-            }
-        };
+    /// The catalogue files of `grammar` as the flags name them or as found from the
+    /// repository layout beside it (see [`find_objects`]); `None` when there are none.
+    pub fn files(&self, grammar: &Path) -> Option<GrammarFiles> {
+        let objects = self.objects.clone().or_else(|| find_objects(grammar))?;
         let actions = match &self.actions {
             Some(actions) => actions.clone(),
             None => objects
                 .parent()
                 .map_or_else(|| PathBuf::from("actions"), |dir| dir.join("actions")),
         };
-        compile_files(&GrammarFiles {
+        Some(GrammarFiles {
             grammar: grammar.to_path_buf(),
             objects,
             actions,
         })
+    }
+
+    /// Reads and compiles `grammar` against its catalogue files ([`CatalogArgs::files`]),
+    /// or else the shipped catalogue built into the program (so that a grammar checks from
+    /// any folder).
+    pub fn compile(&self, grammar: &Path) -> Result<Compiled, LoadError> {
+        if let Some(files) = self.files(grammar) {
+            return compile_files(&files);
+        }
+        if self.actions.is_none() {
+            return compile_with(&read(grammar)?, super::shipped::catalog);
+        }
+        let empty = SourceFile::new("objects.yaml", "");
+        let missing = Diagnostic::error(
+            "E029",
+            empty.span(0, 0),
+            "cannot find `objects.yaml` beside the grammar's directory or in the current \
+             directory or above",
+        )
+        .with_help("pass `--objects FILE` with `--actions DIR`");
+        Err(LoadError::catalog(grammar, vec![missing]))
     }
 }
 

@@ -23,6 +23,7 @@ mod replay;
 mod ros2;
 mod shipped;
 mod ursim;
+mod watch;
 
 /// gazegrammar: verified action grammars for a gaze-driven assistive robot.
 #[derive(Parser, Debug)]

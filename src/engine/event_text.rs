@@ -12,7 +12,7 @@ use super::event::{DeviceFault, Event, EventKind, FaultReason, IgnoreReason, Sto
 use super::glove::{GloveFault, GloveStatus, GloveStop};
 use super::plan::Primitive;
 use crate::catalog::ClassId;
-use crate::machine::{Machine, StateId, TransitionId};
+use crate::machine::{Flags, Machine, StateId, TransitionId};
 
 impl Event {
     /// The event in words, its ids resolved through `machine` (the one it came from).
@@ -147,10 +147,17 @@ impl Display for EventText<'_> {
                 primitive,
             } => write!(f, "step {}: {action}: {primitive}", index + 1),
             EventKind::StepFinished { index } => write!(f, "step {} done", index + 1),
-            EventKind::PlanFinished { state, .. } => {
-                write!(f, "plan done, now {}", StateName(m, *state))
+            EventKind::PlanFinished { state, flags, .. } => {
+                write!(
+                    f,
+                    "plan done, now {}{}",
+                    StateName(m, *state),
+                    FlagsSet(m, *flags)
+                )
             }
-            EventKind::Entered { state } => write!(f, "state {}", StateName(m, *state)),
+            EventKind::Entered { state, flags } => {
+                write!(f, "state {}{}", StateName(m, *state), FlagsSet(m, *flags))
+            }
             EventKind::IntentIgnored { reason } => {
                 write!(f, "intent ignored: {}", reason.display(m))
             }
@@ -207,6 +214,19 @@ impl Display for StateName<'_> {
         match self.0.states.get(self.1.0) {
             Some(s) => write!(f, "{} ({})", s.name, self.0.state_code(self.1)),
             None => write!(f, "state #{}", self.1.0),
+        }
+    }
+}
+
+/// The flags that are set, ` [fruit_in_bowl]` (nothing when none is).
+struct FlagsSet<'a>(&'a Machine, Flags);
+
+impl Display for FlagsSet<'_> {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        if self.1 == Flags::NONE {
+            Ok(())
+        } else {
+            write!(f, " [{}]", self.0.describe_flags(self.1))
         }
     }
 }

@@ -1,7 +1,8 @@
 //! The machine layer's diagnostic codes (`E030`–`E099` errors, `W001`–`W099` warnings), each
-//! with a one-line explanation for `gazegrammar check --explain CODE` and the README table.
+//! with a one-line explanation for `gazegrammar check --explain CODE` and the README table;
+//! [`explain`] looks up any layer's code.
 
-use crate::grammar::Severity;
+pub use crate::grammar::CodeInfo;
 
 /// An unknown state name.
 pub const UNKNOWN_STATE: &str = "E030";
@@ -53,6 +54,18 @@ pub const WRIST_ROTATION: &str = "E052";
 pub const TOOL_POINT_SPEED: &str = "E053";
 /// A transition's actions together break a rotation limit.
 pub const PLAN_ROTATION: &str = "E054";
+/// A condition, `set` or `clear` names no declared flag.
+pub const UNKNOWN_FLAG: &str = "E060";
+/// One transition both sets and clears a flag.
+pub const FLAG_SET_AND_CLEARED: &str = "E061";
+/// An `entry` transition's condition tests a flag.
+pub const ENTRY_TESTS_FLAG: &str = "E062";
+/// More flags than the verifier explores.
+pub const TOO_MANY_FLAGS: &str = "E063";
+/// A state whose open hand holds an object.
+pub const OPEN_HAND_HOLDS: &str = "E070";
+/// A call names a place that `places.yaml` does not declare.
+pub const UNKNOWN_PLACE: &str = "E071";
 /// An intent at a catalogued class that a state neither handles nor ignores.
 pub const UNHANDLED_INTENT: &str = "W001";
 /// `grasp_lost` neither handled nor ignored in a state holding an object.
@@ -63,36 +76,20 @@ pub const UNUSED_KIND: &str = "W003";
 pub const OVERLAPPING_STATES: &str = "W004";
 /// A transition that fires on no stimulus of the domain in any of its source states.
 pub const DEAD_TRANSITION: &str = "W005";
+/// A flag no condition tests, or one that no transition sets.
+pub const UNUSED_FLAG: &str = "W010";
 
-/// One entry of the code table.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct CodeInfo {
-    /// The code, e.g. `E042`.
-    pub code: &'static str,
-    /// Error or warning.
-    pub severity: Severity,
-    /// A short title.
-    pub title: &'static str,
-    /// One line on what it means and what to do.
-    pub explanation: &'static str,
-}
+/// A property declared again.
+pub const REPEATED_PROPERTY: &str = "W020";
+/// A state listed twice in one `from`.
+pub const REPEATED_SOURCE: &str = "W021";
 
 const fn e(code: &'static str, title: &'static str, explanation: &'static str) -> CodeInfo {
-    CodeInfo {
-        code,
-        severity: Severity::Error,
-        title,
-        explanation,
-    }
+    CodeInfo::error(code, title, explanation)
 }
 
 const fn w(code: &'static str, title: &'static str, explanation: &'static str) -> CodeInfo {
-    CodeInfo {
-        code,
-        severity: Severity::Warning,
-        title,
-        explanation,
-    }
+    CodeInfo::warning(code, title, explanation)
 }
 
 /// Every code the machine layer emits, in order.
@@ -222,6 +219,36 @@ pub const CODES: &[CodeInfo] = &[
         "plan rotates too far",
         "a transition's actions together tilt the tool or wind the wrist beyond the default limits, though none does alone",
     ),
+    e(
+        UNKNOWN_FLAG,
+        "unknown flag",
+        "a condition, `set` or `clear` names a flag the grammar does not declare with `flag NAME`",
+    ),
+    e(
+        FLAG_SET_AND_CLEARED,
+        "flag set and cleared",
+        "one transition both sets and clears the same flag; keep one of the two",
+    ),
+    e(
+        ENTRY_TESTS_FLAG,
+        "entry condition tests a flag",
+        "an `entry` transition's condition tests a flag, so whether a state waits for the user would depend on memory; test the flag on the transition that enters the state",
+    ),
+    e(
+        TOO_MANY_FLAGS,
+        "too many flags",
+        "a grammar declares more than 16 flags; the verifier explores every combination that can be reached",
+    ),
+    e(
+        OPEN_HAND_HOLDS,
+        "open hand holds",
+        "a state is declared `grip open` holding an object; the glove reads an open hand as holding nothing, so no observation matches it",
+    ),
+    e(
+        UNKNOWN_PLACE,
+        "unknown place",
+        "a call names a `place` that places.yaml (beside objects.yaml) does not declare; did-you-mean",
+    ),
     w(
         UNHANDLED_INTENT,
         "unhandled intent",
@@ -247,9 +274,33 @@ pub const CODES: &[CodeInfo] = &[
         "dead transition",
         "a transition fires on no stimulus of the domain in any of its source states (or its source is transient)",
     ),
+    w(
+        UNUSED_FLAG,
+        "unused flag",
+        "a declared flag is tested by no condition (it changes nothing), or set by no transition (a condition on it never holds)",
+    ),
+    w(
+        REPEATED_PROPERTY,
+        "repeated property",
+        "a `property` says what an earlier one says (patterns compared by meaning); it is checked once, so one of them can go",
+    ),
+    w(
+        REPEATED_SOURCE,
+        "repeated source state",
+        "a state is listed more than once after `from` in one transition or `ignore`; perhaps another state was meant",
+    ),
 ];
 
-/// The table entry of `code`, if the machine layer emits it.
+/// Every code of every layer, in order: the grammar's (`E001`, `E002`), the catalogue's
+/// (`E010`–`E029`) and the machine's.
+pub fn every_code() -> impl Iterator<Item = &'static CodeInfo> {
+    crate::grammar::codes::CODES
+        .iter()
+        .chain(crate::catalog::codes::CODES)
+        .chain(CODES)
+}
+
+/// The table entry of `code` (any layer's; case does not matter).
 pub fn explain(code: &str) -> Option<&'static CodeInfo> {
-    CODES.iter().find(|c| c.code.eq_ignore_ascii_case(code))
+    every_code().find(|c| c.code.eq_ignore_ascii_case(code))
 }

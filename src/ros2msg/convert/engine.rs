@@ -12,7 +12,7 @@ use crate::engine::{
     ArmFault, ArmStatus, DeviceFault, Event, EventKind, FaultReason, GloveFault, GloveStatus,
     GloveStop, IgnoreReason, Input, Pose, Primitive, StepFailure, StopCause,
 };
-use crate::machine::{Machine, StateId, TransitionId, Trigger};
+use crate::machine::{Flags, Machine, StateId, TransitionId, Trigger};
 use crate::perception::grasp::GloveReading;
 use crate::perception::grasp::GraspState;
 
@@ -54,14 +54,20 @@ pub fn state_name(machine: &Machine, state: StateId) -> String {
         .map_or_else(|| "?".to_string(), |s| s.name.clone())
 }
 
-/// An event; `state` is the machine's state after it. `text` is the event's `Display`,
+/// An event; `state` and `flags` are the machine's after it (the state is written with its
+/// flags, `idle [served]`). `text` is the event's `Display`,
 /// `detail` its fields as one JSON object (ids resolved to names, reasons and faults by a
 /// `snake_case` tag).
-pub fn engine_event(event: &Event, machine: &Machine, state: StateId) -> gg::EngineEvent {
+pub fn engine_event(
+    event: &Event,
+    machine: &Machine,
+    state: StateId,
+    flags: Flags,
+) -> gg::EngineEvent {
     gg::EngineEvent {
         header: Header::at(event.time_s, frames::BASE),
         kind: kind_name(&event.kind).to_string(),
-        state: state_name(machine, state),
+        state: machine.describe_state(state, flags),
         text: event.display(machine).to_string(),
         detail: detail(&event.kind, machine).to_string(),
     }
@@ -117,10 +123,16 @@ pub fn detail(kind: &EventKind, machine: &Machine) -> Value {
             primitive,
         } => json!({ "index": index, "action": action, "primitive": primitive_name(primitive) }),
         EventKind::StepFinished { index } => json!({ "index": index }),
-        EventKind::PlanFinished { transition, state } => {
-            json!({ "transition": transition.0, "state": name(*state) })
+        EventKind::PlanFinished {
+            transition,
+            state,
+            flags,
+        } => {
+            json!({ "transition": transition.0, "state": name(*state), "flags": machine.describe_flags(*flags) })
         }
-        EventKind::Entered { state } => json!({ "state": name(*state) }),
+        EventKind::Entered { state, flags } => {
+            json!({ "state": name(*state), "flags": machine.describe_flags(*flags) })
+        }
         EventKind::IntentIgnored { reason } => {
             let mut v = json!({ "reason": ignore_tag(reason) });
             if let IgnoreReason::NoTransition { state, declared } = reason {
@@ -298,7 +310,7 @@ pub fn transition(event: &Event, machine: &Machine) -> Option<gg::Transition> {
             Trigger::Intent { .. } => "intent",
             Trigger::GraspLost => "grasp_lost",
             Trigger::ActionFailed => "action_failed",
-            Trigger::Entry => "entry",
+            Trigger::Entry | Trigger::OtherIntent => "entry",
         }
         .to_string(),
         actions: t.actions.iter().map(|a| a.name.clone()).collect(),
@@ -378,12 +390,13 @@ pub struct Devices {
     pub reading: GloveReading,
 }
 
-/// The devices and the machine's state at `time_s`.
+/// The devices and the machine's state (written with its flags) at `time_s`.
 pub fn robot_state(
     time_s: f64,
     devices: &Devices,
     machine: &Machine,
     state: StateId,
+    flags: Flags,
 ) -> gg::RobotState {
     let (arm_status, arm_fault) = match devices.arm {
         ArmStatus::Steady => (gg::RobotState::ARM_STEADY, String::new()),
@@ -404,7 +417,7 @@ pub fn robot_state(
         glove_status,
         glove_fault,
         glove: (&devices.reading).into(),
-        machine_state: state_name(machine, state),
+        machine_state: machine.describe_state(state, flags),
         machine_code: machine.state_code(state),
     }
 }
