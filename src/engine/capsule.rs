@@ -53,8 +53,10 @@ impl Capsule {
     /// balls are that far apart are told apart without the segment distance.
     pub fn is_closer_than(&self, other: &Capsule, distance_m: f64) -> bool {
         let reach = |c: &Capsule| (c.b - c.a).norm() / 2.0 + c.radius_m;
-        let centres = ((self.a + self.b) / 2.0 - (other.a + other.b) / 2.0).norm();
-        centres - reach(self) - reach(other) < distance_m && self.distance_to(other) < distance_m
+        let apart = reach(self) + reach(other) + distance_m;
+        let centres = ((self.a + self.b) - (other.a + other.b)) / 2.0;
+        (apart > 0.0 && centres.norm_squared() < apart * apart)
+            && self.distance_to(other) < distance_m
     }
 
     /// The smallest signed distance of the capsule's points to the plane through `point`

@@ -125,8 +125,8 @@ impl PathCheck<'_> {
     ///
     /// Between two samples each joint turns by its change `Δq` (taken as monotone), so a
     /// link point moves at most `Σ |Δq_j| r_j`, with `r_j` its distance from joint `j`'s
-    /// axis; that distance is at most the farther sample's reach plus the spacing (the point
-    /// moved no more than that). A piece whose bound exceeds the spacing is cut into as many
+    /// axis; that distance is at most the farther sample's reach plus half the spacing (a
+    /// point moving at most the spacing is never further than half of it from both ends). A piece whose bound exceeds the spacing is cut into as many
     /// pieces as the bound says, and each is checked again.
     pub fn samples(&self, start: &ArmState, motion: &Motion) -> Result<Vec<Sample>, ArmError> {
         let (length, angle) = motion.extent();
@@ -135,19 +135,26 @@ impl PathCheck<'_> {
             .clamp(1, MAX_SAMPLES);
         let mut samples = Vec::with_capacity(2 * pieces + 1);
         samples.push(self.sample(0.0, start.joints, start.wrist_rad));
-        let mut stack = Vec::new();
-        for i in (1..=pieces).rev() {
-            stack.push(i as f64 / pieces as f64);
-        }
-        while let Some(u) = stack.pop() {
+        // Path fractions still to sample, last first; a piece that was cut keeps the arm
+        // solved at its end for when the samples reach it.
+        let mut stack: Vec<(f64, Option<Sample>)> = (1..=pieces)
+            .rev()
+            .map(|i| (i as f64 / pieces as f64, None))
+            .collect();
+        while let Some((u, solved)) = stack.pop() {
             let Some(last) = samples.last() else {
                 break;
             };
-            let joints = self
-                .model
-                .solve_near(&motion.pose_at(u), &last.joints)
-                .map_err(ArmError::Unreachable)?;
-            let candidate = self.sample(u, joints, last.wrist_rad);
+            let candidate = match solved {
+                Some(sample) => sample,
+                None => {
+                    let joints = self
+                        .model
+                        .solve_near(&motion.pose_at(u), &last.joints)
+                        .map_err(ArmError::Unreachable)?;
+                    self.sample(u, joints, last.wrist_rad)
+                }
+            };
             let bound = moved_bound(last, &candidate, spacing);
             if bound > spacing {
                 let cuts = (bound / spacing).ceil().min(64.0) as usize;
@@ -155,8 +162,9 @@ impl PathCheck<'_> {
                     return Err(ArmError::Unreachable(Unreachable::PathSingular));
                 }
                 let u0 = last.u;
-                for k in (1..=cuts).rev() {
-                    stack.push(u0 + (u - u0) * k as f64 / cuts as f64);
+                stack.push((u, Some(candidate)));
+                for k in (1..cuts).rev() {
+                    stack.push((u0 + (u - u0) * k as f64 / cuts as f64, None));
                 }
                 continue;
             }
@@ -379,7 +387,9 @@ const MOVED_BY: [usize; 9] = [0, 1, 2, 2, 3, 3, 4, 6, 6];
 /// [`PathCheck::samples`]).
 fn moved_bound(a: &Sample, b: &Sample, spacing: f64) -> f64 {
     (0..6)
-        .map(|j| (b.joints[j] - a.joints[j]).abs() * (a.reach_m[j].max(b.reach_m[j]) + spacing))
+        .map(|j| {
+            (b.joints[j] - a.joints[j]).abs() * (a.reach_m[j].max(b.reach_m[j]) + spacing / 2.0)
+        })
         .sum()
 }
 
