@@ -49,16 +49,6 @@ impl Capsule {
         segment_distance(&self.a, &self.b, &other.a, &other.b) - self.radius_m - other.radius_m
     }
 
-    /// True when the two surfaces are closer than `distance_m`; two capsules whose bounding
-    /// balls are that far apart are told apart without the segment distance.
-    pub fn is_closer_than(&self, other: &Capsule, distance_m: f64) -> bool {
-        let reach = |c: &Capsule| (c.b - c.a).norm() / 2.0 + c.radius_m;
-        let apart = reach(self) + reach(other) + distance_m;
-        let centres = ((self.a + self.b) - (other.a + other.b)) / 2.0;
-        (apart > 0.0 && centres.norm_squared() < apart * apart)
-            && self.distance_to(other) < distance_m
-    }
-
     /// The smallest signed distance of the capsule's points to the plane through `point`
     /// with unit `normal` (positive on the side the normal points to).
     pub fn distance_to_plane(&self, point: &Vector3<f64>, normal: &Vector3<f64>) -> f64 {
@@ -66,6 +56,22 @@ impl Capsule {
             .dot(normal)
             .min((self.b - point).dot(normal))
             - self.radius_m
+    }
+
+    /// A lower bound on how far the capsule is from coming [near](Capsule::is_near_box) the
+    /// box with `clearance_m`, in the largest coordinate difference (which no move of at
+    /// most that length in space can exceed): from the axis's midpoint, less half the axis.
+    pub fn box_gap_lower_bound_m(&self, zone: &Aabb, clearance_m: f64) -> f64 {
+        let centre = (self.a + self.b) / 2.0;
+        let half = (self.b - self.a) / 2.0;
+        let outside = (0..3)
+            .map(|i| {
+                (zone.min.coords[i] - centre[i])
+                    .max(centre[i] - zone.max.coords[i])
+                    .max(0.0)
+            })
+            .fold(0.0, f64::max);
+        outside - half.amax() - self.radius_m - clearance_m
     }
 
     /// True when some point of the capsule is within `clearance_m` of the box (tested against
@@ -139,31 +145,36 @@ mod tests {
     }
 
     #[test]
-    fn the_bounding_ball_shortcut_agrees_with_the_distance() {
+    fn the_box_gap_bound_never_exceeds_the_travel_that_brings_a_capsule_near() {
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
-        let mut point = || {
-            v(
-                rng.random_range(-1.0..1.0),
-                rng.random_range(-1.0..1.0),
-                0.0,
-            )
-        };
-        let (mut near, mut far) = (0, 0);
-        for _ in 0..2000 {
-            let c = Capsule::new(point(), point(), 0.05);
-            let d = Capsule::new(point(), point(), 0.1);
-            for limit in [0.0, 0.05, 0.3] {
-                let closer = c.distance_to(&d) < limit;
-                assert_eq!(c.is_closer_than(&d, limit), closer, "{c:?} {d:?} {limit}");
-                (near, far) = if closer {
-                    (near + 1, far)
-                } else {
-                    (near, far + 1)
-                };
+        let zone = Aabb::new(Point3::new(-0.2, -0.1, -0.3), Point3::new(0.2, 0.1, 0.3));
+        let (mut bounded, mut near) = (0, 0);
+        for _ in 0..4000 {
+            let mut point = || {
+                v(
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                )
+            };
+            let (a, b, shift) = (point(), point(), point() * 0.5);
+            let c = Capsule::new(a, b, 0.05);
+            let bound = c.box_gap_lower_bound_m(&zone, 0.02);
+            if bound <= 0.0 {
+                continue;
+            }
+            assert!(!c.is_near_box(&zone, 0.02), "{c:?} has a gap of {bound}");
+            bounded += 1;
+            // Moved by less than the gap (every point by the same vector): still not near.
+            let moved = Capsule::new(a + shift, b + shift, 0.05);
+            if shift.norm() < bound {
+                assert!(!moved.is_near_box(&zone, 0.02), "{c:?} moved by {shift:?}");
+            } else if moved.is_near_box(&zone, 0.02) {
+                near += 1;
             }
         }
-        assert!(near > 500 && far > 500, "both answers tested: {near} {far}");
+        assert!(bounded > 600 && near > 20, "{bounded} {near}");
     }
 
     #[test]

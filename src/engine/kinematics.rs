@@ -77,6 +77,10 @@ pub fn wrap(angle: f64) -> f64 {
     if -PI < angle && angle <= PI {
         return angle;
     }
+    // Sums and differences of wrapped angles are within a turn of the interval.
+    if -PI - TAU < angle && angle <= PI + TAU {
+        return if angle > PI { angle - TAU } else { angle + TAU };
+    }
     let a = (angle + PI).rem_euclid(TAU) - PI;
     if a <= -PI { a + TAU } else { a }
 }
