@@ -504,16 +504,17 @@ fn pace_speed(pace: &Pace) -> f64 {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "sim"))]
 mod tests {
     use rand::{RngExt, SeedableRng};
 
     use super::*;
     use crate::drivers::sim::{SimArm, SimArmConfig};
+    use crate::engine::EngineConfig;
     use crate::engine::arm::Arm;
     use crate::engine::safety::{HeadPose, SafeArm};
     use crate::perception::frames::Point3;
-    use crate::sim::{rig, world};
+    use crate::sim::rig;
 
     /// Seeded reaches from random starts to random targets in and around the workspace:
     /// for each, whether the checks with gaps carried at `carry` refuse it as the checks that
@@ -523,7 +524,7 @@ mod tests {
     fn disagreements(carry: f64, cases: usize) -> (usize, usize, usize, usize) {
         let mut arm = SafeArm::new(
             SimArm::new(SimArmConfig::default()),
-            world::engine_config().safety,
+            EngineConfig::default().safety,
         )
         .expect("the simulated limits are valid");
         arm.set_head_pose(HeadPose {
