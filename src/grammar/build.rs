@@ -7,7 +7,6 @@
 //! seen here: a number out of range and (from the error side) how far a condition that
 //! nests too deeply reaches.
 
-use pest::Parser as _;
 use pest::Token;
 use pest::iterators::{Pairs, Tokens};
 
@@ -17,8 +16,9 @@ use super::ast::{
     StateDecl, TransitionDecl,
 };
 use super::diagnostic::{Diagnostic, SYNTAX_ERROR};
-use super::parser::{GrammarParser, MAX_GUARD_DEPTH, Rule};
+use super::parser::{MAX_GUARD_DEPTH, Rule};
 use super::span::{SourceFile, Span};
+use super::syntax_error::is_keyword;
 
 type Built<T> = Result<T, Diagnostic>;
 
@@ -548,24 +548,20 @@ pub(super) fn first_number_out_of_range(file: &SourceFile, end: usize) -> Option
 
 /// The error for a condition that nests too deeply, where pest stopped at byte `at`: the
 /// 65th level starts there, a group after `(` (`whole`) or a part after `not`. The span
-/// covers that group or part, found by reading the tokens of the condition flat.
+/// covers that group or part, found by reading the words and parentheses of the condition
+/// flat from `at` (the text is not parsed again).
 pub(super) fn too_deep(file: &SourceFile, at: usize, whole: bool) -> Diagnostic {
-    let tokens = GrammarParser::parse(Rule::condition_tokens, &file.text()[at..])
-        .ok()
-        .and_then(|mut pairs| pairs.next())
-        .map(|pair| pair.into_inner());
     let mut end = at;
     let mut open = 0usize;
-    for token in tokens.into_iter().flatten() {
-        let rule = token.as_rule();
-        match rule {
-            Rule::lparen => open += 1,
-            Rule::rparen if open > 0 => open -= 1,
-            Rule::rparen => break,
-            _ => {}
+    for (token, token_end) in ConditionTokens::new(file.text(), at) {
+        match token {
+            ConditionToken::Open => open += 1,
+            ConditionToken::Close if open > 0 => open -= 1,
+            ConditionToken::Close => break,
+            ConditionToken::Keyword | ConditionToken::Name => {}
         }
-        end = at + token.as_span().end();
-        let part_done = matches!(rule, Rule::class_name | Rule::rparen);
+        end = token_end;
+        let part_done = matches!(token, ConditionToken::Name | ConditionToken::Close);
         if !whole && open == 0 && part_done {
             break;
         }
@@ -576,6 +572,81 @@ pub(super) fn too_deep(file: &SourceFile, at: usize, whole: bool) -> Diagnostic 
         format!("condition nested more than {MAX_GUARD_DEPTH} levels deep"),
     )
     .with_help("split the condition or remove redundant `not` and parentheses")
+}
+
+/// A token a condition is written with.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum ConditionToken {
+    /// `not`, `class`, `and` or `or`.
+    Keyword,
+    /// A name (an object class).
+    Name,
+    /// `(`.
+    Open,
+    /// `)`.
+    Close,
+}
+
+/// The tokens of a condition from a byte offset on, each with its end, as `grammar.pest`
+/// reads them: separated by whitespace and comments, ending at the first text that cannot
+/// be part of a condition.
+struct ConditionTokens<'t> {
+    text: &'t str,
+    at: usize,
+}
+
+impl<'t> ConditionTokens<'t> {
+    fn new(text: &'t str, at: usize) -> Self {
+        ConditionTokens { text, at }
+    }
+
+    /// Moves past whitespace and `#` comments.
+    fn skip_layout(&mut self) {
+        let bytes = self.text.as_bytes();
+        while let Some(&b) = bytes.get(self.at) {
+            match b {
+                b' ' | b'\t' | b'\r' | b'\n' => self.at += 1,
+                b'#' => {
+                    let rest = &bytes[self.at..];
+                    self.at += rest
+                        .iter()
+                        .position(|&b| b == b'\n' || b == b'\r')
+                        .unwrap_or(rest.len());
+                }
+                _ => return,
+            }
+        }
+    }
+}
+
+impl Iterator for ConditionTokens<'_> {
+    type Item = (ConditionToken, usize);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let start = self.at;
+        let bytes = self.text.as_bytes();
+        let token = match *bytes.get(start)? {
+            b'(' => (ConditionToken::Open, start + 1),
+            b')' => (ConditionToken::Close, start + 1),
+            b if b.is_ascii_alphabetic() || b == b'_' => {
+                let len = bytes[start..]
+                    .iter()
+                    .position(|&b| !(b.is_ascii_alphanumeric() || b == b'_'))
+                    .unwrap_or(bytes.len() - start);
+                let word = &self.text[start..start + len];
+                let kind = match word {
+                    "not" | "class" | "and" | "or" => ConditionToken::Keyword,
+                    _ if is_keyword(word) => return None,
+                    _ => ConditionToken::Name,
+                };
+                (kind, start + len)
+            }
+            _ => return None,
+        };
+        self.at = token.1;
+        self.skip_layout();
+        Some(token)
+    }
 }
 
 /// Every `#` comment of a file that parsed. The language has no string literals, so outside
