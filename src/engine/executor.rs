@@ -18,10 +18,10 @@ pub enum StepFailure {
     #[error("glove: {0}")]
     Glove(#[from] GloveError),
     /// The arm reported a fault.
-    #[error("arm fault: {0:?}")]
+    #[error("arm fault: {0}")]
     ArmFault(ArmFault),
     /// The glove reported a fault.
-    #[error("glove fault: {0:?}")]
+    #[error("glove fault: {0}")]
     GloveFault(GloveFault),
     /// The step ran longer than its nominal time plus the margin.
     #[error("the step did not finish within {limit_s:.3} s")]
@@ -34,10 +34,15 @@ pub enum StepFailure {
 /// What a poll of the executor reports.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Progress {
-    /// Step `index` of the plan was issued.
+    /// Step `index` of the plan was issued (with what it is, since a plan that finishes in
+    /// the same poll is gone by the time the progress is read).
     StepStarted {
         /// The step's index in the plan.
         index: usize,
+        /// Index of its action in the transition's plan.
+        action: usize,
+        /// The call.
+        primitive: Primitive,
     },
     /// Step `index` finished.
     StepFinished {
@@ -197,6 +202,8 @@ fn advance(
                 running.issued_s = Some(now_s);
                 progress.push(Progress::StepStarted {
                     index: running.index,
+                    action: step.action,
+                    primitive: step.primitive,
                 });
                 now_s
             }

@@ -18,12 +18,7 @@ use super::rig::{self, SimHead};
 use super::scene::{Scene, SceneError, Solid};
 use crate::catalog::Catalog;
 use crate::drivers::sim::{HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig};
-use crate::engine::capsule::Capsule;
-use crate::engine::{
-    Aabb, Arm, BodyModel, Engine, EngineConfig, Event, EventKind, FaceZone, Glove, GloveCommand,
-    HeadShape, KeepOut, Margins, PlaneRestricts, Primitive, SafetyLimits, SafetyPlane, UserArm,
-};
-use crate::machine::verify::rotation::RotationLimits;
+use crate::engine::{Arm, Engine, EngineConfig, Event, EventKind, Glove, GloveCommand, Primitive};
 use crate::machine::{Machine, Verified};
 use crate::perception::camera::Method;
 use crate::perception::frames::{Base, Point3};
@@ -36,8 +31,7 @@ use crate::session::{NoRecorder, Recorder, Session, Setup, SetupError};
 
 /// The simulation's time step: one gaze sample, seconds.
 pub const STEP_S: f64 = 1.0 / eye::RATE_HZ;
-/// Where the user's palm is relative to the TCP, base frame (the per-user calibration).
-pub const PALM_OFFSET_M: [f64; 3] = [0.0, 0.0, -0.12];
+pub use crate::engine::config::PALM_OFFSET_M;
 
 /// What a simulated session is made of.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,76 +59,16 @@ pub enum WorldError {
     /// The engine refused an input (a bug of the simulator's clock).
     #[error("input refused: {0}")]
     Input(#[from] crate::engine::InputError),
-}
-
-/// The engine's configuration for the simulated set-up.
-pub fn engine_config() -> EngineConfig {
-    EngineConfig {
-        safety: SafetyLimits {
-            workspace: Aabb::new(Point3::new(0.2, -0.6, 0.05), Point3::new(1.0, 0.6, 0.8)),
-            keep_outs: vec![KeepOut {
-                name: "user's body".to_string(),
-                zone: Aabb::new(Point3::new(0.3, 0.45, -0.5), Point3::new(0.9, 1.2, 1.5)),
-            }],
-            // The elbow and the wrist cuff stay above the table; the plane is 5 cm below its
-            // top so that the wrist (12 cm above the palm) can tilt a cup over a bowl's rim.
-            planes: vec![SafetyPlane {
-                name: "table".to_string(),
-                point: Point3::new(0.0, 0.0, -0.05),
-                normal: Vector3::z_axis(),
-                restricts: PlaneRestricts::ToolAndElbow,
-            }],
-            max_speed_m_s: 0.5,
-            max_acceleration_m_s2: 2.0,
-            max_angular_speed_rad_s: 1.5,
-            max_angular_acceleration_rad_s2: 4.0,
-            margins: Margins::DEFAULT,
-            rotation: RotationLimits::DEFAULT,
-            holding: None,
-            body: Some(body()),
-        },
-        grasp_offset_m: Vector3::from(PALM_OFFSET_M),
-        linear_acceleration_m_s2: 1.0,
-        angular_acceleration_rad_s2: 2.0,
-        step_timeout_margin_s: 2.0,
-        position_tolerance_m: 1e-3,
-        angle_tolerance_rad: 1e-3,
-        glove_on_stop: Default::default(),
-    }
-}
-
-/// The seated user's body: the head on the tracked rigid body (the glasses' camera frame:
-/// x right, y down, z forward), the torso behind the eyes at [`rig::EYE_M`], the right arm
-/// strapped at the wrist.
-pub fn body() -> BodyModel {
-    let [x, y, _] = rig::EYE_M;
-    BodyModel {
-        head: HeadShape {
-            centre_m: Vector3::new(0.0, -0.005, -0.075),
-            radius_m: 0.12,
-            face_m: Vector3::new(0.0, 0.045, 0.0),
-        },
-        neck_radius_m: 0.06,
-        torso: Capsule::new(
-            Vector3::new(x, y + 0.12, -0.30),
-            Vector3::new(x, y + 0.12, 0.22),
-            0.16,
-        ),
-        face_zone: FaceZone {
-            radius_m: 0.25,
-            max_speed_m_s: 0.1,
-        },
-        arm: UserArm {
-            shoulder: Point3::new(x - 0.18, y + 0.08, 0.20),
-            upper_arm_m: 0.30,
-            forearm_m: 0.27,
-            elbow_flexion_rad: [0.0, 2.5],
-            lean_m: 0.5,
-            forearm_axis: Vector3::x_axis(),
-            forearm_rotation_rad: [-1.0, 2.45],
-        },
-        head_pose_max_age_s: 0.1,
-    }
+    /// The session refused a head pose of the simulated motion capture (a bug of the
+    /// simulator).
+    #[error("head pose refused: {0}")]
+    HeadPose(#[from] crate::perception::head_pose::PoseError),
+    /// The session refused a frame of the simulated detector (a bug of the simulator).
+    #[error("detector frame refused: {0}")]
+    Detections(#[from] crate::perception::tracking::TrackingError),
+    /// The simulated detector gave a label no class of the catalogue declares.
+    #[error("detector label `{0}` is in no class of the catalogue")]
+    UnknownLabel(String),
 }
 
 /// What the hand did, for judging the actions of a task.
@@ -224,8 +158,7 @@ impl World {
         recorder: Box<dyn Recorder>,
     ) -> Result<Self, WorldError> {
         let arm = SimArm::new(SimArmConfig::default());
-        let arm_setup = ArmSetup::twin(SimArmConfig::default());
-        World::with_arm(verified, classes, config, recorder, arm, arm_setup)
+        World::with_setup(verified, &setup(), classes, config, recorder, arm)
     }
 
     /// True when the last events include a chosen transition.
@@ -237,15 +170,18 @@ impl World {
 }
 
 impl<A: Arm> World<A> {
-    /// A world on `arm` (described by `arm_setup` in the recorded set-up), the rest as
+    /// A world on `arm`, whose session is built from `setup` (such as the shipped
+    /// `config/setup.yaml`, or [`setup`] with the arm's own [`ArmSetup`]); `setup.arm` should
+    /// describe `arm`, and the simulated camera, head and glove stay those of the simulated
+    /// rig, so the rest of the set-up should describe that rig. The rest as
     /// [`World::with_recorder`].
-    pub fn with_arm(
+    pub fn with_setup(
         verified: Verified,
+        setup: &Setup,
         classes: &[&str],
         config: &SimConfig,
         recorder: Box<dyn Recorder>,
         arm: A,
-        arm_setup: ArmSetup,
     ) -> Result<Self, WorldError> {
         let mut layout = stream(config.seed, config.subject, 1);
         let (scene, _) = Scene::random(verified.catalog(), classes, &mut layout)?;
@@ -260,10 +196,6 @@ impl<A: Arm> World<A> {
             ..SimGloveConfig::default()
         });
         let hand = glove.contents();
-        let setup = Setup {
-            arm: arm_setup,
-            ..setup()
-        };
         let session = setup.session(verified, arm, glove, recorder)?;
         let noise = config.noise;
         let mut head_rng = stream(config.seed, config.subject, 2);
@@ -397,8 +329,7 @@ impl<A: Arm> World<A> {
         let first_event = self.events.len();
         for dt in [STEP_S / 2.0, 0.0] {
             let pose = self.mocap.sample(t - dt, &self.head);
-            // A refused pose is simply not used; the head track says why on lookup.
-            let _ = self.session.on_head_pose(pose);
+            self.session.on_head_pose(pose)?;
         }
         let camera = self.head.camera_to_base(t);
         if self
@@ -406,7 +337,10 @@ impl<A: Arm> World<A> {
             .is_multiple_of((eye::RATE_HZ / super::detector::RATE_HZ) as u64)
         {
             let frame = self.detector.frame(t, &self.scene, &camera);
-            let _ = self.session.on_detections(&frame);
+            let classified = self.session.on_detections(&frame)?;
+            if let Some(label) = classified.unknown_labels().first() {
+                return Err(WorldError::UnknownLabel(label.to_string()));
+            }
             self.last_detections = Some(frame);
         }
         if let Some(images) = self.images.as_mut()
@@ -422,16 +356,14 @@ impl<A: Arm> World<A> {
             &camera,
             crate::session::scene_to_depth(&sample),
         );
-        self.last_observation = Some(self.session.on_gaze(&sample, &roi, &mut self.events)?);
+        let gazed = self.session.on_gaze(&sample, &roi, &mut self.events)?;
+        self.last_observation = Some(gazed.observation);
         self.last_input = Some((sample, roi));
         self.update_hand(t, out);
         self.session.tick(t, &mut self.events)?;
         let engine = self.session.engine();
         for event in &self.events[first_event..] {
-            if let Some(line) = self
-                .narrator
-                .line(event, engine.machine(), engine.catalog())
-            {
+            if let Some(line) = self.narrator.line(event, engine.machine()) {
                 out(line);
             }
         }
@@ -630,7 +562,7 @@ pub fn setup() -> Setup {
         },
         observer: ObserverConfig::default(),
         grasp_calibration: grasp_calibration(),
-        engine: (&engine_config()).into(),
+        engine: (&EngineConfig::default()).into(),
         arm: ArmSetup::twin(SimArmConfig::default()),
         glove: GloveKind::Sim,
     }
