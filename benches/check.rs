@@ -11,6 +11,10 @@
 //! shared machine inflates them less than wall time would. Before measuring, the size of each
 //! model and of its explored state space is printed, for growth per explored edge.
 //!
+//! The 10 000-transition model is measured once more with 3 flags (task memory:
+//! `Options::with_flags(3)`, `check/10000_flags3`), whose whole check issue 18 bounds at 8×
+//! the flagless one; its explored configurations are printed with the others.
+//!
 //! `cargo bench --bench check -- --warm-up-time 1 --measurement-time 3`
 
 mod common;
@@ -33,6 +37,10 @@ use common::cpu_time;
 #[grammar = "grammar/grammar.pest"]
 struct GrammarParser;
 
+/// The size of the model measured with flags, and how many.
+const FLAGGED_SIZE: usize = 10_000;
+const FLAGS: usize = 3;
+
 /// A benchmark model written to disk, as `gazegrammar check` reads it.
 struct Model {
     generated: Generated,
@@ -42,9 +50,9 @@ struct Model {
 }
 
 impl Model {
-    fn new(size: usize) -> Model {
-        let generated = generate(&Options::bench(size));
-        let dir = std::env::temp_dir().join(format!("gazegrammar-bench-check-{size}"));
+    fn new(options: Options) -> Model {
+        let generated = generate(&options);
+        let dir = std::env::temp_dir().join(format!("gazegrammar-bench-check-{}", generated.name));
         let files = std::iter::once(&generated.grammar)
             .chain(std::iter::once(&generated.objects))
             .chain(&generated.actions);
@@ -81,22 +89,28 @@ fn write_under(dir: &Path, file: &SourceFile) {
 }
 
 fn check(c: &mut Criterion) {
-    let models: Vec<Model> = BENCH_SIZES.into_iter().map(Model::new).collect();
-    println!("model: transitions, states, bytes, stimuli; explored configurations, edges");
-    for model in &models {
+    let models: Vec<Model> = BENCH_SIZES
+        .into_iter()
+        .map(|size| Model::new(Options::bench(size)))
+        .collect();
+    let flagged = Model::new(Options::bench(FLAGGED_SIZE).with_flags(FLAGS));
+    println!("model: transitions, states, bytes, stimuli; explored configurations, edges; errors");
+    for model in models.iter().chain([&flagged]) {
         let g = &model.generated;
         let ast = grammar::parse(&g.grammar).expect("benchmark grammars parse");
         let m = machine::compile(&ast, &g.catalog).expect("benchmark grammars compile");
-        let explored = model.check().explored;
+        let verification = model.check();
+        let explored = verification.explored;
         println!(
-            "{}: {}, {}, {}, {}; {}, {}",
+            "{}: {}, {}, {}, {}; {}, {}; {}",
             g.name,
             m.transitions.len(),
             m.states.len(),
             g.grammar.text().len(),
             m.stimuli(false).len(),
             explored.configurations,
-            explored.edges
+            explored.edges,
+            verification.errors()
         );
     }
 
@@ -152,6 +166,10 @@ fn check(c: &mut Criterion) {
             b.iter_custom(|iters| cpu_time(iters, || model.check()))
         });
     }
+    let id = format!("{FLAGGED_SIZE}_flags{FLAGS}");
+    whole.bench_function(BenchmarkId::from_parameter(id), |b| {
+        b.iter_custom(|iters| cpu_time(iters, || flagged.check()))
+    });
     whole.finish();
 }
 

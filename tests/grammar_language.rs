@@ -43,7 +43,7 @@ fn pest_keyword_tokens() -> Vec<(&'static str, &'static str)> {
 #[test]
 fn readme_and_grammar_pest_list_the_same_keywords() {
     let readme = readme_keywords();
-    assert_eq!(readme.len(), 34, "{readme:?}");
+    assert_eq!(readme.len(), 36, "{readme:?}");
     assert_eq!(
         pest_keyword_rule(),
         readme,

@@ -81,10 +81,10 @@ fn assist_grammar_parses_with_spans() {
     let PropertyKind::Never { unless_holds, .. } = &never.kind else {
         panic!("a never property")
     };
-    assert_eq!(
-        at(&unless_holds.as_ref().expect("unless").span),
-        (39, 34, "P")
-    );
+    let Some(Holds::Object(held)) = unless_holds else {
+        panic!("`unless holds P`: an object")
+    };
+    assert_eq!(at(&held.span), (39, 34, "P"));
 }
 
 #[test]

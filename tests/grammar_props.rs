@@ -151,13 +151,19 @@ fn states() -> impl Strategy<Value = Vec<Ident>> {
 }
 
 fn item() -> impl Strategy<Value = Item> {
-    let state =
-        (ident(), any::<bool>(), prop::option::of(pattern())).prop_map(|(name, open, held)| {
+    let state = (
+        ident(),
+        any::<bool>(),
+        prop::option::of(pattern()),
+        prop::collection::vec(ident(), 0..3),
+    )
+        .prop_map(|(name, open, held, overlaps)| {
             Item::State(StateDecl {
                 name,
                 grip: if open { Grip::Open } else { Grip::Closed },
                 grip_span: nowhere(),
                 holds: held.map_or_else(|| Holds::Nothing(nowhere()), Holds::Object),
+                overlaps,
                 span: nowhere(),
             })
         });
@@ -205,7 +211,10 @@ fn item() -> impl Strategy<Value = Item> {
         (
             ident(),
             prop::option::of(pattern()),
-            prop::option::of(pattern())
+            prop::option::of(
+                prop::option::of(pattern())
+                    .prop_map(|p| p.map_or_else(|| Holds::Nothing(nowhere()), Holds::Object))
+            )
         )
             .prop_map(|(action, at, unless_holds)| PropertyKind::Never {
                 action,
@@ -213,10 +222,11 @@ fn item() -> impl Strategy<Value = Item> {
                 unless_holds
             }),
         ident().prop_map(|state| PropertyKind::AlwaysReaches { state }),
-    ]
-    .prop_map(|kind| {
+    ];
+    let property = (property, prop::collection::vec(ident(), 0..3)).prop_map(|(kind, scope)| {
         Item::Property(PropertyDecl {
             kind,
+            scope,
             span: nowhere(),
         })
     });

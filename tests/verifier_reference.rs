@@ -105,7 +105,7 @@ fn run(grammar: &str, seed: u64, all_affordances: bool) {
                 };
                 let violated = transition.actions.contains(action)
                     && at.is_none_or(|p| gazed.is_some_and(|b| p.matches(b)))
-                    && !unless.is_some_and(|q| held.is_some_and(|b| q.matches(b)));
+                    && !unless.is_some_and(|q| reference::excused(q, held));
                 assert!(
                     !violated,
                     "step {step}: `never {action}` violated in {conf:?}"

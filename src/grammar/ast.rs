@@ -90,6 +90,8 @@ pub struct StateDecl {
     pub grip_span: Span,
     /// What the hand holds.
     pub holds: Holds,
+    /// `, overlaps S, ...`: states it is meant to overlap (empty for none).
+    pub overlaps: Vec<Ident>,
     /// The whole declaration.
     pub span: Span,
 }
@@ -275,6 +277,8 @@ pub enum Arg {
 pub struct PropertyDecl {
     /// What must hold.
     pub kind: PropertyKind,
+    /// `in S, ...`: the states it speaks of (empty: every state).
+    pub scope: Vec<Ident>,
     /// The whole declaration.
     pub span: Span,
 }
@@ -282,16 +286,16 @@ pub struct PropertyDecl {
 /// The property forms.
 #[derive(Clone, Debug)]
 pub enum PropertyKind {
-    /// `never ACTION [at PATTERN] [unless holds PATTERN]`: in no reachable (state, observation)
-    /// does a firing transition run ACTION while the gazed object matches `at` (if given) and
-    /// the state does not hold an object matching `unless_holds` (if given).
+    /// `never ACTION [at PATTERN] [unless holds nothing|PATTERN]`: in no reachable (state,
+    /// observation) does a firing transition run ACTION while the gazed object matches `at`
+    /// (if given) and the hand does not hold what `unless_holds` says (if given).
     Never {
         /// The action that must not run.
         action: Ident,
         /// Only when the gazed object matches this.
         at: Option<Pattern>,
-        /// Allowed when the held object matches this.
-        unless_holds: Option<Pattern>,
+        /// Allowed when the hand holds this (nothing, or an object matching a pattern).
+        unless_holds: Option<Holds>,
     },
     /// `always reaches STATE`: from every reachable state, STATE can be reached.
     AlwaysReaches {

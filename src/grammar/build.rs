@@ -166,6 +166,7 @@ impl Reader<'_, '_> {
 
     fn state(&mut self, start: usize) -> Built<StateDecl> {
         let (mut name, mut grip, mut holds) = (None, None, None);
+        let mut overlaps = Vec::new();
         while let Some(rule) = self.child() {
             match rule {
                 Rule::state_name => name = Some(self.ident()?),
@@ -179,6 +180,7 @@ impl Reader<'_, '_> {
                     self.close()?;
                 }
                 Rule::holds => holds = Some(self.holds()?),
+                Rule::overlaps => overlaps = self.sources()?,
                 _ => self.skip()?,
             }
         }
@@ -188,6 +190,7 @@ impl Reader<'_, '_> {
             grip,
             grip_span,
             holds: holds.ok_or_else(|| self.malformed())?,
+            overlaps,
             span: self.since(start),
         })
     }
@@ -470,9 +473,10 @@ impl Reader<'_, '_> {
     }
 
     fn property(&mut self, start: usize) -> Built<PropertyDecl> {
-        let mut kind = None;
+        let (mut kind, mut scope) = (None, Vec::new());
         while let Some(rule) = self.child() {
             match rule {
+                Rule::scope => scope = self.sources()?,
                 Rule::property_form => {
                     kind = match self.child() {
                         Some(Rule::never) => Some(self.never()?),
@@ -486,6 +490,7 @@ impl Reader<'_, '_> {
         }
         Ok(PropertyDecl {
             kind: kind.ok_or_else(|| self.malformed())?,
+            scope,
             span: self.since(start),
         })
     }
@@ -497,7 +502,14 @@ impl Reader<'_, '_> {
             match rule {
                 Rule::action_name => action = Some(self.ident()?),
                 Rule::never_at => at = Some(self.clause()?),
-                Rule::unless_holds => unless_holds = Some(self.clause()?),
+                Rule::unless_holds => {
+                    while let Some(rule) = self.child() {
+                        match rule {
+                            Rule::holds => unless_holds = Some(self.holds()?),
+                            _ => self.skip()?,
+                        }
+                    }
+                }
                 _ => self.skip()?,
             }
         }
@@ -508,7 +520,7 @@ impl Reader<'_, '_> {
         })
     }
 
-    /// The pattern of an `at` or `unless holds` clause.
+    /// The pattern of an `at` clause.
     fn clause(&mut self) -> Built<Pattern> {
         let mut pattern = None;
         while let Some(rule) = self.child() {

@@ -20,7 +20,7 @@
 //! Layout (blank lines, comment placement) is read from the spans into the grammar's file; a
 //! tree built by hand with empty spans formats as one block without comments.
 
-use super::ast::{Grammar, Holds, Item};
+use super::ast::{Grammar, Item};
 use super::print;
 
 /// The canonical text of `grammar`, ending with one newline. Idempotent:
@@ -317,15 +317,17 @@ fn code(grammar: &Grammar, line: &Line, widths: &Widths) -> Option<String> {
         Item::State(state) => {
             let name = &state.name.name;
             let grip = print::grip(state);
-            let holds = match &state.holds {
-                Holds::Nothing(_) => "nothing".to_owned(),
-                Holds::Object(pattern) => print::pattern(pattern),
-            };
-            format!(
+            let holds = print::holds(&state.holds);
+            let mut line = format!(
                 "state {} = {} holds {holds}",
                 padded(name, name_width),
                 padded(&grip, grip_width)
-            )
+            );
+            if !state.overlaps.is_empty() {
+                let names: Vec<&str> = state.overlaps.iter().map(|s| s.name.as_str()).collect();
+                line.push_str(&format!(", overlaps {}", names.join(", ")));
+            }
+            line
         }
         Item::Kind(decl) => {
             let name = &decl.name.name;

@@ -1,7 +1,7 @@
 //! The canonical text of each kind of syntax node, for the formatter.
 
 use super::ast::{
-    ActionCall, Arg, EventKind, EventSpec, Grip, Guard, GuardExpr, IgnoreDecl, Pattern,
+    ActionCall, Arg, EventKind, EventSpec, Grip, Guard, GuardExpr, Holds, IgnoreDecl, Pattern,
     PropertyDecl, PropertyKind, StateDecl, TransitionDecl,
 };
 
@@ -40,8 +40,17 @@ pub(super) fn ignore(decl: &IgnoreDecl) -> String {
     )
 }
 
-/// `property never A [at P] [unless holds Q]` or `property always reaches S`.
+/// `property never A [at P] [unless holds Q]` or `property always reaches S`, then `in S, ...`.
 pub(super) fn property(decl: &PropertyDecl) -> String {
+    let mut text = property_form(decl);
+    if !decl.scope.is_empty() {
+        text.push_str(" in ");
+        text.push_str(&names(decl.scope.iter().map(|s| s.name.as_str())));
+    }
+    text
+}
+
+fn property_form(decl: &PropertyDecl) -> String {
     match &decl.kind {
         PropertyKind::Never {
             action,
@@ -55,7 +64,7 @@ pub(super) fn property(decl: &PropertyDecl) -> String {
             }
             if let Some(held) = unless_holds {
                 text.push_str(" unless holds ");
-                text.push_str(&pattern(held));
+                text.push_str(&holds(held));
             }
             text
         }
@@ -74,6 +83,14 @@ pub(super) fn grip(state: &StateDecl) -> String {
 /// `a, b, c`.
 fn names<'a>(names: impl Iterator<Item = &'a str>) -> String {
     names.collect::<Vec<_>>().join(", ")
+}
+
+/// `nothing`, or the pattern.
+pub(super) fn holds(holds: &Holds) -> String {
+    match holds {
+        Holds::Nothing(_) => "nothing".to_owned(),
+        Holds::Object(p) => pattern(p),
+    }
 }
 
 /// `G !P`, or `any` for no literals.

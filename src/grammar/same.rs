@@ -154,7 +154,10 @@ impl Same for Item {
     fn same(&self, other: &Self) -> bool {
         match (self, other) {
             (Item::State(a), Item::State(b)) => {
-                a.name.same(&b.name) && a.grip == b.grip && a.holds.same(&b.holds)
+                a.name.same(&b.name)
+                    && a.grip == b.grip
+                    && a.holds.same(&b.holds)
+                    && a.overlaps.same(&b.overlaps)
             }
             (Item::Initial(a), Item::Initial(b)) => a.state.same(&b.state),
             (Item::Kind(a), Item::Kind(b)) => a.name.same(&b.name) && a.pattern.same(&b.pattern),
@@ -170,7 +173,9 @@ impl Same for Item {
             (Item::Ignore(a), Item::Ignore(b)) => {
                 a.event.same(&b.event) && a.guard.same(&b.guard) && a.from.same(&b.from)
             }
-            (Item::Property(a), Item::Property(b)) => a.kind.same(&b.kind),
+            (Item::Property(a), Item::Property(b)) => {
+                a.kind.same(&b.kind) && a.scope.same(&b.scope)
+            }
             (Item::Flag(a), Item::Flag(b)) => a.name.same(&b.name),
             _ => false,
         }

@@ -7,7 +7,7 @@ use super::span::{SourceFile, Span};
 
 /// The keywords, in the order of the README's language reference and of `grammar.pest`
 /// (`tests/grammar_language.rs` keeps the three lists the same).
-const KEYWORDS: [&str; 34] = [
+const KEYWORDS: [&str; 36] = [
     "grammar",
     "state",
     "initial",
@@ -42,6 +42,8 @@ const KEYWORDS: [&str; 34] = [
     "set",
     "clear",
     "other",
+    "overlaps",
+    "in",
 ];
 
 /// A keyword of the language (a word that cannot be a name), by its place in [`KEYWORDS`].
@@ -476,7 +478,9 @@ fn help(span: &Span, token: &str, positives: &[Expected], before: &[Word<'_>]) -
 /// How each declaration reads, by its first keyword.
 fn declaration_form(keyword: &str) -> Option<&'static str> {
     Some(match keyword {
-        "state" => "a state reads `state NAME = grip open|closed, holds nothing|PATTERN`",
+        "state" => {
+            "a state reads `state NAME = grip open|closed, holds nothing|PATTERN [, overlaps STATE, ...]`"
+        }
         "initial" => "the initial state is declared as `initial STATE`",
         "kind" => "a kind reads `kind NAME = PATTERN`, e.g. `kind cup = G P`",
         "on" => {
@@ -487,7 +491,7 @@ fn declaration_form(keyword: &str) -> Option<&'static str> {
         }
         "flag" => "a flag is declared as `flag NAME`",
         "property" => {
-            "a property reads `property never ACTION [at PATTERN] [unless holds PATTERN]` or `property always reaches STATE`"
+            "a property reads `property never ACTION [at PATTERN] [unless holds nothing|PATTERN] [in STATE, ...]` or `property always reaches STATE [in STATE, ...]`"
         }
         _ => return None,
     })

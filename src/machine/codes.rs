@@ -73,6 +73,8 @@ pub const OVERLAPPING_STATES: &str = "W004";
 pub const DEAD_TRANSITION: &str = "W005";
 /// A flag no condition tests, or one that no transition sets.
 pub const UNUSED_FLAG: &str = "W010";
+/// An `action_failed` transition opens the hand while it holds an object.
+pub const FAILURE_OPENS_HAND: &str = "W011";
 
 /// One entry of the code table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -281,6 +283,11 @@ pub const CODES: &[CodeInfo] = &[
         UNUSED_FLAG,
         "unused flag",
         "a declared flag is tested by no condition (it changes nothing), or set by no transition (a condition on it never holds)",
+    ),
+    w(
+        FAILURE_OPENS_HAND,
+        "failure opens the hand",
+        "an `action_failed` transition from a state holding an object opens the hand, dropping the object wherever the arm stopped; keep the grip closed and let the user choose where to put it down",
     ),
 ];
 

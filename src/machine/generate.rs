@@ -134,7 +134,7 @@ pub struct Injected {
 /// Generated files and the catalogue they describe.
 #[derive(Clone, Debug)]
 pub struct Generated {
-    /// The grammar's name (`gen_s<seed>_t<transitions>`).
+    /// The grammar's name (`gen_s<seed>_t<transitions>`, `_f<flags>` added with flags).
     pub name: String,
     /// The grammar, as if read from `generated/<name>.grammar`.
     pub grammar: SourceFile,
@@ -169,7 +169,10 @@ pub fn generate(options: &Options) -> Generated {
         pour_requires: built.pour_requires,
     };
     let rendered = catalog::render(&spec, "generated");
-    let name = format!("gen_s{}_t{}", options.seed, options.transitions);
+    let mut name = format!("gen_s{}_t{}", options.seed, options.transitions);
+    if options.flags > 0 {
+        let _ = write!(name, "_f{}", options.flags);
+    }
     let names = Names {
         bits: &bit_names,
         classes: &class_names,
@@ -330,7 +333,19 @@ fn render_grammar(name: &str, options: &Options, n: &Names) -> (String, Vec<Inje
     let mut prop_line = Vec::new();
     for p in &b.props {
         prop_line.push(lines.len() + 1);
-        lines.push(n.prop(p));
+        let mut line = n.prop(p);
+        if !flag_names.is_empty() && memory.rng.random_bool(0.3) {
+            // A scope only narrows a property: one that holds still holds.
+            let scope: Vec<&str> = (0..2)
+                .map(|_| {
+                    b.states[memory.rng.random_range(0..b.states.len())]
+                        .name
+                        .as_str()
+                })
+                .collect();
+            let _ = write!(line, " in {}", scope.join(", "));
+        }
+        lines.push(line);
     }
     let mut injected: Vec<Injected> = b
         .injected

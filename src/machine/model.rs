@@ -69,6 +69,8 @@ pub struct State {
     pub grip: Grip,
     /// What is held.
     pub held: Held,
+    /// States it is declared to overlap (`overlaps`), which W004 does not report.
+    pub overlaps: Vec<StateId>,
     /// The declaration.
     pub span: Span,
 }
@@ -264,8 +266,8 @@ pub enum PropertyKind {
         action: String,
         /// Gazed-object condition.
         at: Option<AffordancePattern>,
-        /// Allowed when holding an object matching this.
-        unless_holds: Option<AffordancePattern>,
+        /// Allowed when the hand holds this (nothing, or an object matching a pattern).
+        unless_holds: Option<Held>,
     },
     /// `always reaches STATE`
     AlwaysReaches {
@@ -274,11 +276,20 @@ pub enum PropertyKind {
     },
 }
 
+impl Property {
+    /// True when the property speaks of `state`.
+    pub fn covers(&self, state: StateId) -> bool {
+        self.scope.is_empty() || self.scope.contains(&state)
+    }
+}
+
 /// A declared property.
 #[derive(Clone, Debug)]
 pub struct Property {
     /// What must hold.
     pub kind: PropertyKind,
+    /// The states it speaks of (`in S, ...`); empty for every state.
+    pub scope: Vec<StateId>,
     /// The declaration.
     pub span: Span,
 }

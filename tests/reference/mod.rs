@@ -65,7 +65,8 @@ pub enum RProperty {
     Never {
         action: String,
         at: Option<Pat>,
-        unless: Option<Pat>,
+        /// `Some(None)`: unless the hand holds nothing.
+        unless: Option<Option<Pat>>,
     },
     AlwaysReaches(usize),
 }
@@ -117,6 +118,8 @@ pub struct Reference<'c> {
     pub transitions: Vec<RTransition>,
     pub ignores: Vec<RIgnore>,
     pub properties: Vec<RProperty>,
+    /// Each property's `in` states (empty: every state).
+    pub scopes: Vec<Vec<usize>>,
 }
 
 impl<'c> Reference<'c> {
@@ -189,6 +192,7 @@ impl<'c> Reference<'c> {
             transitions: Vec::new(),
             ignores: Vec::new(),
             properties: Vec::new(),
+            scopes: Vec::new(),
         };
         for item in &grammar.items {
             match item {
@@ -207,18 +211,24 @@ impl<'c> Reference<'c> {
                     guard: i.guard.as_ref().map(|g| g.expr.clone()),
                     from: i.from.iter().map(state).collect(),
                 }),
-                Item::Property(p) => reference.properties.push(match &p.kind {
-                    ast::PropertyKind::Never {
-                        action,
-                        at,
-                        unless_holds,
-                    } => RProperty::Never {
-                        action: action.name.clone(),
-                        at: at.as_ref().map(pattern),
-                        unless: unless_holds.as_ref().map(pattern),
-                    },
-                    ast::PropertyKind::AlwaysReaches { state: s } => {
-                        RProperty::AlwaysReaches(state(s))
+                Item::Property(p) => reference.properties.push({
+                    reference.scopes.push(p.scope.iter().map(state).collect());
+                    match &p.kind {
+                        ast::PropertyKind::Never {
+                            action,
+                            at,
+                            unless_holds,
+                        } => RProperty::Never {
+                            action: action.name.clone(),
+                            at: at.as_ref().map(pattern),
+                            unless: unless_holds.as_ref().map(|h| match h {
+                                Holds::Nothing(_) => None,
+                                Holds::Object(p) => Some(pattern(p)),
+                            }),
+                        },
+                        ast::PropertyKind::AlwaysReaches { state: s } => {
+                            RProperty::AlwaysReaches(state(s))
+                        }
                     }
                 }),
                 _ => {}
@@ -462,10 +472,12 @@ impl<'c> Reference<'c> {
     pub fn verdict(&self, p: usize, all: bool) -> (bool, Option<usize>) {
         let obs = self.observations(all);
         let dist = self.distances(&obs);
+        let scope = &self.scopes[p];
+        let covers = |state: usize| scope.is_empty() || scope.contains(&state);
         match &self.properties[p] {
             RProperty::Never { action, at, unless } => {
                 let mut shortest: Option<usize> = None;
-                for (conf, &d) in &dist {
+                for (conf, &d) in dist.iter().filter(|(c, _)| covers(c.0)) {
                     for (k, t, _) in self.successors(conf.clone(), &obs) {
                         if !self.transitions[t].actions.contains(action) {
                             continue;
@@ -475,7 +487,7 @@ impl<'c> Reference<'c> {
                             _ => None,
                         });
                         let at_ok = at.is_none_or(|p| gazed.is_some_and(|b| p.matches(b)));
-                        let excused = unless.is_some_and(|q| conf.1.is_some_and(|b| q.matches(b)));
+                        let excused = unless.is_some_and(|q| excused(q, conf.1));
                         if at_ok && !excused {
                             shortest = Some(shortest.map_or(d + 1, |s| s.min(d + 1)));
                         }
@@ -514,7 +526,7 @@ impl<'c> Reference<'c> {
                 }
                 let shortest = confs
                     .iter()
-                    .filter(|c| !good.contains(c))
+                    .filter(|c| !good.contains(c) && covers(c.0))
                     .map(|c| dist[c])
                     .min();
                 (shortest.is_none(), shortest)
@@ -534,4 +546,13 @@ pub fn machine_flags(machine: &Machine, flags: &Flags) -> gazegrammar::machine::
             .filter(|(_, f)| flags.contains(&f.name))
             .fold(0, |acc, (i, _)| acc | 1 << i),
     )
+}
+
+/// True when `unless holds Q` excuses a hand holding `held` (`None` for Q: nothing).
+pub fn excused(q: Option<Pat>, held: Option<u32>) -> bool {
+    match (q, held) {
+        (None, None) => true,
+        (Some(q), Some(b)) => q.matches(b),
+        _ => false,
+    }
 }

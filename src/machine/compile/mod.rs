@@ -49,6 +49,11 @@ pub fn compile(grammar: &Grammar, catalog: &Catalog) -> Result<Machine, Vec<Diag
                     .pattern(p, &names, &mut diags)
                     .map_or(Held::Object(Default::default()), |(p, _)| Held::Object(p)),
             },
+            overlaps: s
+                .overlaps
+                .iter()
+                .filter_map(|o| names.state(o, &mut diags))
+                .collect(),
             span: s.span.clone(),
         })
         .collect();
@@ -342,7 +347,13 @@ fn property(
                 Some(p) => patterns.pattern(p, names, diags).map(|(p, _)| Some(p)),
             };
             let at = pattern(at);
-            let unless_holds = pattern(unless_holds);
+            let unless_holds = match unless_holds {
+                None => Some(None),
+                Some(Holds::Nothing(_)) => Some(Some(Held::Nothing)),
+                Some(Holds::Object(p)) => patterns
+                    .pattern(p, names, diags)
+                    .map(|(p, _)| Some(Held::Object(p))),
+            };
             known?;
             PropertyKind::Never {
                 action: action.name.clone(),
@@ -356,6 +367,7 @@ fn property(
     };
     Some(Property {
         kind,
+        scope: states(&p.scope, names, diags)?,
         span: p.span.clone(),
     })
 }

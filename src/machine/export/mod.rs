@@ -9,7 +9,7 @@ pub mod mermaid;
 pub mod promela;
 
 use crate::machine::model::{
-    Flags, Guard, Machine, PlannedAction, PlannedArg, PropertyKind, Transition, TransitionId,
+    Flags, Guard, Held, Machine, PlannedAction, PlannedArg, PropertyKind, Transition, TransitionId,
     Trigger,
 };
 
@@ -97,8 +97,12 @@ pub fn property_text(machine: &Machine, kind: &PropertyKind) -> String {
             if let Some(p) = at {
                 text.push_str(&format!(" at {}", machine.describe_pattern(*p)));
             }
-            if let Some(q) = unless_holds {
-                text.push_str(&format!(" unless holds {}", machine.describe_pattern(*q)));
+            match unless_holds {
+                Some(Held::Nothing) => text.push_str(" unless holds nothing"),
+                Some(Held::Object(q)) => {
+                    text.push_str(&format!(" unless holds {}", machine.describe_pattern(*q)));
+                }
+                None => {}
             }
             text
         }

@@ -172,7 +172,9 @@ impl Promela {
                     r && matches!(m, Marker::Violates { property, .. } if *property == p)
                 }),
                 PropertyKind::AlwaysReaches { .. } => self.markers.iter().all(|m| match *m {
-                    Marker::Reached(from, flags) if reached_marker(*m) => {
+                    Marker::Reached(from, flags)
+                        if machine.properties[p].covers(from) && reached_marker(*m) =>
+                    {
                         reached_marker(Marker::Reaches {
                             property: p,
                             from,
@@ -573,15 +575,19 @@ impl<'a> Model<'a> {
             else {
                 continue;
             };
-            if !t.actions.iter().any(|a| &a.name == action) {
+            if !t.actions.iter().any(|a| &a.name == action) || !property.covers(from) {
                 continue;
             }
             let mut condition = vec!["start == NONE".to_string()];
             if let Some(p) = at {
                 condition.push(format!("gazed != NONE && {}", matches("gazed", *p)));
             }
-            if let Some(q) = unless_holds {
-                condition.push(format!("!(held != NOTHING && {})", matches("held", *q)));
+            match unless_holds {
+                Some(Held::Nothing) => condition.push("held != NOTHING".to_string()),
+                Some(Held::Object(q)) => {
+                    condition.push(format!("!(held != NOTHING && {})", matches("held", *q)));
+                }
+                None => {}
             }
             let mark = self.mark(Marker::Violates {
                 property: p,

@@ -3,7 +3,7 @@
 
 use crate::grammar::Diagnostic;
 use crate::machine::codes;
-use crate::machine::model::{Property, PropertyKind};
+use crate::machine::model::{Held, Property, PropertyKind};
 
 use super::PropertyVerdict;
 use super::domain::Domain;
@@ -62,7 +62,11 @@ fn violates(
     };
     let at_matches = at.is_none_or(|p| gazed.is_some_and(|bits| p.matches(bits)));
     let held = space.configs[edge.from].held;
-    let excused = unless_holds.is_some_and(|q| held.is_some_and(|bits| q.matches(bits)));
+    let excused = unless_holds.is_some_and(|q| match (q, held) {
+        (Held::Nothing, None) => true,
+        (Held::Object(q), Some(bits)) => q.matches(bits),
+        _ => false,
+    });
     at_matches && !excused
 }
 
@@ -77,10 +81,10 @@ fn never(domain: &Domain, space: &Space, property: &Property) -> Option<Diagnost
         .map(|t| t.actions.iter().any(|a| &a.name == action))
         .collect();
     // Edges are grouped by source in breadth-first order: the first violation is shortest.
-    let edge = space
-        .edges
-        .iter()
-        .find(|e| violates(domain, space, e, &runs, &property.kind))?;
+    let edge = space.edges.iter().find(|e| {
+        property.covers(space.configs[e.from].state)
+            && violates(domain, space, e, &runs, &property.kind)
+    })?;
     let mut trace = space.trace_to(domain, edge.from);
     trace.push(space.step(domain, edge));
     let machine = domain.machine;
@@ -116,7 +120,10 @@ fn always_reaches(
     target: crate::machine::model::StateId,
 ) -> Option<Diagnostic> {
     let reaches = space.can_reach(|c| c.state == target);
-    let stuck = reaches.iter().position(|r| !r)?;
+    let stuck = reaches
+        .iter()
+        .enumerate()
+        .position(|(c, r)| !r && property.covers(space.configs[c].state))?;
     let machine = domain.machine;
     let config = space.configs[stuck];
     let name = &machine.states[target.0].name;
