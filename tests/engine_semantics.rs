@@ -405,3 +405,97 @@ fn a_grammar_that_moves_the_arm_without_an_intent_never_reaches_an_engine() {
     let codes: Vec<&str> = refused.diagnostics().iter().map(|d| d.code).collect();
     assert!(codes.contains(&"E046"), "{refused}");
 }
+
+#[test]
+fn a_plan_that_finishes_within_one_tick_reports_every_step() {
+    // `release(settle_s = 0)`: the glove opens, then a wait of 0 s ends in the same poll as
+    // the open and the plan with it; step 2 was once lost with the finished plan.
+    let catalog = engine_world::catalog();
+    let text = std::fs::read_to_string(engine_world::root().join("grammars/assist.grammar"))
+        .unwrap()
+        .replace("do release", "do release(settle_s = 0)");
+    assert!(text.contains("release(settle_s = 0)"));
+    let verified = engine_world::verified_from(&text, &catalog).unwrap();
+    let mut world = World::new(verified);
+    world.place("cup", 1, Point3::new(0.7, 0.2, 0.05));
+    world.tick();
+    // The hand closes on nothing beside the cup: the release plan runs.
+    world.intent_at_point(1, Some(Point3::new(0.7, 0.3, 0.05)));
+    world.settle(20.0);
+    let kinds = world.kinds();
+    let recovery = kinds
+        .iter()
+        .position(|k| matches!(k, EventKind::Recovery { .. }))
+        .expect("the grasp failure's recovery");
+    let done = recovery
+        + kinds[recovery..]
+            .iter()
+            .position(|k| matches!(k, EventKind::PlanFinished { .. }))
+            .expect("the release plan finishes");
+    let release = &kinds[recovery..done];
+    let steps: Vec<(usize, &str)> = release
+        .iter()
+        .filter_map(|k| match k {
+            EventKind::StepStarted { index, action, .. } => Some((*index, action.as_str())),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(steps, [(0, "release"), (1, "release")], "{kinds:#?}");
+    let finished: Vec<usize> = release
+        .iter()
+        .filter_map(|k| match k {
+            EventKind::StepFinished { index } => Some(*index),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(finished, [0, 1]);
+    // As the narration and the ROS topics word them.
+    let machine = world.engine.machine();
+    let words: Vec<String> = release
+        .iter()
+        .filter(|k| matches!(k, EventKind::StepStarted { .. }))
+        .map(|k| k.display(machine).to_string())
+        .collect();
+    assert_eq!(
+        words,
+        [
+            "step 1: release: glove.open",
+            "step 2: release: wait 0.00 s"
+        ]
+    );
+}
+
+#[test]
+fn events_are_worded_with_the_names_of_their_states_transitions_and_classes() {
+    let mut world = World::paper();
+    world.tick();
+    world.intent_at(1);
+    world.settle(20.0);
+    world.intent_at(3); // the table: the cup is put down
+    world.settle(20.0);
+    world.handle(Input::EmergencyStop { time_s: world.now });
+    world.intent_at(1);
+    let machine = world.engine.machine();
+    let words: Vec<String> = world
+        .events
+        .iter()
+        .map(|e| e.display(machine).to_string())
+        .collect();
+    let all = words.join("\n");
+    assert!(
+        all.contains("transition idle (001) -> vessel (111) do reach(gaze), grasp"),
+        "{all}"
+    );
+    assert!(all.contains("dwell on cup #1: 100%"), "{all}");
+    assert!(all.contains("step 1: reach: arm.move_linear to ("), "{all}");
+    assert!(all.contains("plan done, now vessel (111)"), "{all}");
+    assert!(
+        all.contains("intent ignored: halted by the emergency stop until a reset"),
+        "{all}"
+    );
+    for text in &words {
+        for debug in ["Id(", "{", "}", "Some(", "::"] {
+            assert!(!text.contains(debug), "debug text in `{text}`");
+        }
+    }
+}

@@ -135,7 +135,10 @@ pub fn run(args: &DemoArgs) -> ExitCode {
             eoutln!("error: {e}");
             return ExitCode::from(2);
         }
-        settings.push(("depth_images", format!("{mode:?}")));
+        settings.push((
+            "depth_images",
+            format!("decimation {}, {} Hz", mode.decimation, mode.rate_hz),
+        ));
     }
     // The controller is reached first: the recording stores the arm that runs.
     let ur = match (args.arm, args.ur_host) {
@@ -180,17 +183,19 @@ pub fn run(args: &DemoArgs) -> ExitCode {
     let classes = ["cup", "bowl"];
     let world = match ur {
         Some(arm) => {
-            World::with_arm(verified, &classes, &config, boxed, arm, arm_setup).map(|mut w| {
-                // The controller runs on the wall clock: every step waits for it.
-                let start = Instant::now();
-                w.set_pacer(Box::new(move |t| {
-                    let due = start + Duration::from_secs_f64(t);
-                    if let Some(wait) = due.checked_duration_since(Instant::now()) {
-                        std::thread::sleep(wait);
-                    }
-                }));
-                Worlds::Ur(Box::new(w))
-            })
+            World::with_setup(verified, &session_setup, &classes, &config, boxed, arm).map(
+                |mut w| {
+                    // The controller runs on the wall clock: every step waits for it.
+                    let start = Instant::now();
+                    w.set_pacer(Box::new(move |t| {
+                        let due = start + Duration::from_secs_f64(t);
+                        if let Some(wait) = due.checked_duration_since(Instant::now()) {
+                            std::thread::sleep(wait);
+                        }
+                    }));
+                    Worlds::Ur(Box::new(w))
+                },
+            )
         }
         None => World::with_recorder(verified, &classes, &config, boxed)
             .map(|w| Worlds::Sim(Box::new(w))),

@@ -34,7 +34,7 @@ pub enum EngineError {
     #[error("the machine has no initial state")]
     NoInitialState,
     /// The grammar calls an action the catalogue lacks.
-    #[error("{span:?}: no action `{action}` in the catalogue")]
+    #[error("{span}: no action `{action}` in the catalogue")]
     UnknownAction {
         /// The action.
         action: String,
@@ -42,7 +42,7 @@ pub enum EngineError {
         span: Span,
     },
     /// A transition not triggered by an intent would move the arm.
-    #[error("{span:?}: a transition that moves the arm must be triggered by an intent")]
+    #[error("{span}: a transition that moves the arm must be triggered by an intent")]
     MovesWithoutIntent {
         /// The transition.
         span: Span,
@@ -343,17 +343,14 @@ impl<A: Arm, G: Glove> Engine<A, G> {
             return;
         };
         match p {
-            Progress::StepStarted { index } => {
-                let Some((plan, _)) = self.executor.current() else {
-                    return;
-                };
-                let Some(step) = plan.steps.get(index) else {
-                    return;
-                };
-                let action = self.machine.transitions[transition.0].actions[step.action]
+            Progress::StepStarted {
+                index,
+                action,
+                primitive,
+            } => {
+                let action = self.machine.transitions[transition.0].actions[action]
                     .name
                     .clone();
-                let primitive = step.primitive;
                 Self::push(
                     events,
                     now,
