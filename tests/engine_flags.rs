@@ -74,7 +74,7 @@ fn the_cup_waits_until_the_fruit_is_in_the_bowl() {
     let message = engine_event(entered, machine, idle, in_bowl());
     assert_eq!(message.state, "idle [fruit_in_bowl]");
     assert!(
-        message.text.ends_with("idle [fruit_in_bowl]"),
+        message.text.ends_with("idle (001) [fruit_in_bowl]"),
         "{}",
         message.text
     );
