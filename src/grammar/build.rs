@@ -233,18 +233,6 @@ impl Reader<'_, '_> {
         })
     }
 
-    /// `set F, ...` or `clear F, ...`: the flag names.
-    fn flags(&mut self) -> Built<Vec<Ident>> {
-        let mut flags = Vec::new();
-        while let Some(rule) = self.child() {
-            match rule {
-                Rule::flag_name => flags.push(self.ident()?),
-                _ => self.skip()?,
-            }
-        }
-        Ok(flags)
-    }
-
     fn kind(&mut self, start: usize) -> Built<KindDecl> {
         let (mut name, mut pattern) = (None, None);
         while let Some(rule) = self.child() {
@@ -261,16 +249,22 @@ impl Reader<'_, '_> {
         })
     }
 
-    /// `NAME ("," NAME)*`: the states after `from`.
+    /// `NAME ("," NAME)*`: the states after `from`, `overlaps` or `in`.
     fn sources(&mut self) -> Built<Vec<Ident>> {
-        let mut states = Vec::new();
+        self.names(Rule::state_name)
+    }
+
+    /// The names of one role (`state_name`, `flag_name`) in a comma-separated list.
+    fn names(&mut self, role: Rule) -> Built<Vec<Ident>> {
+        let mut names = Vec::new();
         while let Some(rule) = self.child() {
-            match rule {
-                Rule::state_name => states.push(self.ident()?),
-                _ => self.skip()?,
+            if rule == role {
+                names.push(self.ident()?);
+            } else {
+                self.skip()?;
             }
         }
-        Ok(states)
+        Ok(names)
     }
 
     fn transition(&mut self, start: usize) -> Built<TransitionDecl> {
@@ -278,8 +272,8 @@ impl Reader<'_, '_> {
         let (mut actions, mut set, mut clear) = (Vec::new(), Vec::new(), Vec::new());
         while let Some(rule) = self.child() {
             match rule {
-                Rule::sets => set = self.flags()?,
-                Rule::clears => clear = self.flags()?,
+                Rule::sets => set = self.names(Rule::flag_name)?,
+                Rule::clears => clear = self.names(Rule::flag_name)?,
                 Rule::event => event = Some(self.event()?),
                 Rule::guard => guard = Some(self.guard()?),
                 Rule::sources => from = self.sources()?,
