@@ -166,6 +166,7 @@ impl Reader<'_, '_> {
 
     fn state(&mut self, start: usize) -> Built<StateDecl> {
         let (mut name, mut grip, mut holds) = (None, None, None);
+        let mut overlaps = Vec::new();
         while let Some(rule) = self.child() {
             match rule {
                 Rule::state_name => name = Some(self.ident()?),
@@ -179,6 +180,7 @@ impl Reader<'_, '_> {
                     self.close()?;
                 }
                 Rule::holds => holds = Some(self.holds()?),
+                Rule::overlaps => overlaps = self.sources()?,
                 _ => self.skip()?,
             }
         }
@@ -188,6 +190,7 @@ impl Reader<'_, '_> {
             grip,
             grip_span,
             holds: holds.ok_or_else(|| self.malformed())?,
+            overlaps,
             span: self.since(start),
         })
     }
@@ -230,18 +233,6 @@ impl Reader<'_, '_> {
         })
     }
 
-    /// `set F, ...` or `clear F, ...`: the flag names.
-    fn flags(&mut self) -> Built<Vec<Ident>> {
-        let mut flags = Vec::new();
-        while let Some(rule) = self.child() {
-            match rule {
-                Rule::flag_name => flags.push(self.ident()?),
-                _ => self.skip()?,
-            }
-        }
-        Ok(flags)
-    }
-
     fn kind(&mut self, start: usize) -> Built<KindDecl> {
         let (mut name, mut pattern) = (None, None);
         while let Some(rule) = self.child() {
@@ -258,16 +249,22 @@ impl Reader<'_, '_> {
         })
     }
 
-    /// `NAME ("," NAME)*`: the states after `from`.
+    /// `NAME ("," NAME)*`: the states after `from`, `overlaps` or `in`.
     fn sources(&mut self) -> Built<Vec<Ident>> {
-        let mut states = Vec::new();
+        self.names(Rule::state_name)
+    }
+
+    /// The names of one role (`state_name`, `flag_name`) in a comma-separated list.
+    fn names(&mut self, role: Rule) -> Built<Vec<Ident>> {
+        let mut names = Vec::new();
         while let Some(rule) = self.child() {
-            match rule {
-                Rule::state_name => states.push(self.ident()?),
-                _ => self.skip()?,
+            if rule == role {
+                names.push(self.ident()?);
+            } else {
+                self.skip()?;
             }
         }
-        Ok(states)
+        Ok(names)
     }
 
     fn transition(&mut self, start: usize) -> Built<TransitionDecl> {
@@ -275,8 +272,8 @@ impl Reader<'_, '_> {
         let (mut actions, mut set, mut clear) = (Vec::new(), Vec::new(), Vec::new());
         while let Some(rule) = self.child() {
             match rule {
-                Rule::sets => set = self.flags()?,
-                Rule::clears => clear = self.flags()?,
+                Rule::sets => set = self.names(Rule::flag_name)?,
+                Rule::clears => clear = self.names(Rule::flag_name)?,
                 Rule::event => event = Some(self.event()?),
                 Rule::guard => guard = Some(self.guard()?),
                 Rule::sources => from = self.sources()?,
@@ -481,9 +478,10 @@ impl Reader<'_, '_> {
     }
 
     fn property(&mut self, start: usize) -> Built<PropertyDecl> {
-        let mut kind = None;
+        let (mut kind, mut scope) = (None, Vec::new());
         while let Some(rule) = self.child() {
             match rule {
+                Rule::scope => scope = self.sources()?,
                 Rule::property_form => {
                     kind = match self.child() {
                         Some(Rule::never) => Some(self.never()?),
@@ -497,6 +495,7 @@ impl Reader<'_, '_> {
         }
         Ok(PropertyDecl {
             kind: kind.ok_or_else(|| self.malformed())?,
+            scope,
             span: self.since(start),
         })
     }
@@ -508,7 +507,14 @@ impl Reader<'_, '_> {
             match rule {
                 Rule::action_name => action = Some(self.ident()?),
                 Rule::never_at => at = Some(self.clause()?),
-                Rule::unless_holds => unless_holds = Some(self.clause()?),
+                Rule::unless_holds => {
+                    while let Some(rule) = self.child() {
+                        match rule {
+                            Rule::holds => unless_holds = Some(self.holds()?),
+                            _ => self.skip()?,
+                        }
+                    }
+                }
                 _ => self.skip()?,
             }
         }
@@ -519,7 +525,7 @@ impl Reader<'_, '_> {
         })
     }
 
-    /// The pattern of an `at` or `unless holds` clause.
+    /// The pattern of an `at` clause.
     fn clause(&mut self) -> Built<Pattern> {
         let mut pattern = None;
         while let Some(rule) = self.child() {

@@ -78,6 +78,8 @@ pub const OVERLAPPING_STATES: &str = "W004";
 pub const DEAD_TRANSITION: &str = "W005";
 /// A flag no condition tests, or one that no transition sets.
 pub const UNUSED_FLAG: &str = "W010";
+/// An `action_failed` transition opens the hand while it holds an object.
+pub const FAILURE_OPENS_HAND: &str = "W011";
 
 /// A property declared again.
 pub const REPEATED_PROPERTY: &str = "W020";
@@ -288,6 +290,11 @@ pub const CODES: &[CodeInfo] = &[
         REPEATED_SOURCE,
         "repeated source state",
         "a state is listed more than once after `from` in one transition or `ignore`; perhaps another state was meant",
+    ),
+    w(
+        FAILURE_OPENS_HAND,
+        "failure opens the hand",
+        "an `action_failed` transition from a state holding an object opens the hand, dropping the object wherever the arm stopped; keep the grip closed and let the user choose where to put it down",
     ),
 ];
 
