@@ -50,6 +50,9 @@ fn recorded_setup(path: &Path) -> Setup {
     panic!("no set-up in {}", path.display());
 }
 
+/// More than the simulated world's longest step, seconds.
+const LAST_STEP_S: f64 = 0.1;
+
 #[test]
 fn the_pick_and_place_runs_on_the_controller_in_real_time() {
     let sim = ursim(true);
@@ -64,13 +67,17 @@ fn the_pick_and_place_runs_on_the_controller_in_real_time() {
         narration.contains("the hand closes on the cup"),
         "{narration}"
     );
-    // Paced at real time: the wall clock took at least the simulated time.
+    // Paced at real time: the wall clock took at least the simulated time, but for the last
+    // step (the pacer waits for each step's start, not for the end of the last one).
     let simulated: f64 = stderr
         .split_whitespace()
         .next()
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("{stderr}"));
-    assert!(started.elapsed().as_secs_f64() >= simulated, "{stderr}");
+    assert!(
+        started.elapsed().as_secs_f64() >= simulated - LAST_STEP_S,
+        "{stderr}"
+    );
     // The moves ran on the controller: its program wrote their ids.
     let moves = sim.with_controller(|c| c.output_int(24)).unwrap();
     assert!(moves >= 6, "{moves} moves");

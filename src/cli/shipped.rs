@@ -1,4 +1,4 @@
-//! The shipped grammar and catalogue, built into the program: what `demo` and `eval` run
+//! The shipped grammar and catalogue (objects, actions, places), built into the program: what `demo` and `eval` run
 //! when no file is given, and the catalogue `check`, `graph` and `export` use when none is
 //! found beside the grammar, so that they work from any folder (as after `cargo install`).
 //! A file given on the command line wins: the grammar on its own, the catalogue as a whole
@@ -27,6 +27,9 @@ const GRAMMAR: Shipped = (
 
 /// `objects.yaml`.
 const OBJECTS: Shipped = ("objects.yaml", include_str!("../../objects.yaml"));
+
+/// `places.yaml`, the named targets beside `objects.yaml`.
+const PLACES: Shipped = ("places.yaml", include_str!("../../places.yaml"));
 
 /// Every `actions/*.yaml`, by name (`tests/cli_shipped.rs` keeps the list equal to the folder).
 pub const ACTIONS: [Shipped; 7] = [
@@ -57,7 +60,8 @@ pub const ACTIONS: [Shipped; 7] = [
 /// The shipped catalogue, built from the files built in.
 pub fn catalog() -> Result<Catalog, Vec<Diagnostic>> {
     let actions = ACTIONS.iter().map(|(n, t)| SourceFile::new(*n, *t));
-    Catalog::from_sources(SourceFile::new(OBJECTS.0, OBJECTS.1), actions.collect())
+    Catalog::from_sources(SourceFile::new(OBJECTS.0, OBJECTS.1), actions.collect())?
+        .with_places(&SourceFile::new(PLACES.0, PLACES.1))
 }
 
 /// The grammar and catalogue a session runs: files given, or the shipped ones.
@@ -131,6 +135,7 @@ impl Sources {
                 for (name, text) in ACTIONS {
                     provenance.push_text(attachment::ACTIONS, name, text);
                 }
+                provenance.push_text(attachment::PLACES, PLACES.0, PLACES.1);
             }
         }
         Ok(provenance)
