@@ -41,11 +41,7 @@ use common::cpu_time;
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn world(recorder: Box<dyn Recorder>) -> World {
-    let config = SimConfig {
-        seed: 1,
-        subject: 0,
-        noise: Noise::default(),
-    };
+    let config = SimConfig::new(1, 0, Noise::default());
     let verified = load_assist(Path::new(ROOT)).unwrap();
     World::with_recorder(verified, &["cup", "bowl"], &config, recorder).unwrap()
 }

@@ -25,6 +25,7 @@ fn small_gaze(noise: Noise) -> gaze::GazeReport {
         protocol: Protocol::default(),
         seed: 1,
         noise,
+        ..Default::default()
     };
     gaze::run(&experiment, &verified, &mut |_, _| {}).unwrap()
 }
@@ -35,7 +36,8 @@ fn gaze_error_is_in_a_plausible_band() {
     let pinhole = &report.methods[0];
     assert_eq!(pinhole.method, "pinhole");
     let e = pinhole.euclidean_m.mean;
-    assert!((0.001..0.05).contains(&e), "{e}");
+    // The fitted budget gives the paper's few centimetres.
+    assert!((0.02..0.08).contains(&e), "{e}");
     assert!(gaze::table(&report).contains("Euclidean"));
 }
 
@@ -43,8 +45,8 @@ fn gaze_error_is_in_a_plausible_band() {
 fn without_noise_the_pinhole_gaze_error_is_below_a_millimetre() {
     let report = small_gaze(Noise::off());
     let pinhole = &report.methods[0];
-    for (_, e) in &pinhole.trials {
-        assert!(*e < 0.001, "{e}");
+    for t in &pinhole.trials {
+        assert!(t.euclidean_m < 0.001, "{t:?}");
     }
 }
 
@@ -56,6 +58,7 @@ fn without_noise_every_task_succeeds() {
         repeats: 2,
         seed: 1,
         noise: Noise::off(),
+        tcp_calibration: true,
     };
     let report = tasks::run(&experiment, &verified, &mut |_, _| {}).unwrap();
     for t in &report.trials {
@@ -71,6 +74,7 @@ fn with_default_noise_every_reach_succeeds_over_90_percent() {
         repeats: 4,
         seed: 1,
         noise: Noise::default(),
+        tcp_calibration: true,
     };
     let report = tasks::run(&experiment, &verified, &mut |_, _| {}).unwrap();
     let counts = report.counts();

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use gazegrammar::eval::svg::{COLOURS, Chart, ERROR_COLOUR};
-use gazegrammar::eval::{gaze, tasks};
+use gazegrammar::eval::{budget, gaze, tasks};
 use gazegrammar::perception::accuracy::Protocol;
 use gazegrammar::sim::Noise;
 use gazegrammar::sim::setup::load_assist;
@@ -51,6 +51,7 @@ fn the_gaze_figure_has_a_bar_and_an_error_bar_per_subject_and_method() {
         protocol: Protocol::default(),
         seed: 1,
         noise: Noise::default(),
+        ..Default::default()
     };
     let report = gaze::run(&experiment, &verified, &mut |_, _| {}).unwrap();
     let chart = gaze::chart(&report);
@@ -81,6 +82,33 @@ fn the_gaze_figure_has_a_bar_and_an_error_bar_per_subject_and_method() {
 }
 
 #[test]
+fn the_budget_chart_has_a_bar_per_source_and_method() {
+    let verified = load_assist(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let experiment = gaze::GazeExperiment {
+        subjects: 2,
+        targets: 2,
+        ..Default::default()
+    };
+    let report = budget::run(&experiment, &verified, 2).unwrap();
+    let chart = budget::chart(&report);
+    let svg = chart.to_svg().unwrap();
+    // 12 sources and "every source"; the paper's method is a source of paper-fov only, and
+    // "every source" has no "removed" bars. Each series also has its legend swatch.
+    let expected: Vec<usize> = (0..4).map(|k| bars(&chart, k) + 1).collect();
+    assert_eq!(expected, [13, 14, 12, 13]);
+    assert_eq!(filled_rects(&svg, 4), expected);
+    let text = text_of(&svg);
+    for label in [
+        "world-to-robot",
+        "paper-fov method",
+        "alone, pinhole",
+        "removed, paper-fov",
+    ] {
+        assert!(text.contains(label), "{label} missing");
+    }
+}
+
+#[test]
 fn the_task_chart_has_a_bar_per_action_each_task_has() {
     let verified = load_assist(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap();
     let experiment = tasks::TaskExperiment {
@@ -88,6 +116,7 @@ fn the_task_chart_has_a_bar_per_action_each_task_has() {
         repeats: 1,
         seed: 1,
         noise: Noise::off(),
+        tcp_calibration: true,
     };
     let report = tasks::run(&experiment, &verified, &mut |_, _| {}).unwrap();
     let chart = report.chart();

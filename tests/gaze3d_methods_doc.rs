@@ -1,6 +1,8 @@
 //! The comparison tables in `docs/gaze3d-methods.md` are computed here: the test fails when
 //! the document and the code disagree, and prints the tables it expects.
 
+mod common;
+
 use gazegrammar::perception::camera::{
     CameraModel, Distortion, FieldOfView, Intrinsics, Method, Pixel,
 };
@@ -77,23 +79,8 @@ fn table(camera: &CameraModel, angles: &[f64], diagonal: bool) -> String {
     out
 }
 
-fn section(doc: &str, name: &str) -> String {
-    let begin = format!("<!-- table:{name} -->\n");
-    let start = doc
-        .find(&begin)
-        .unwrap_or_else(|| panic!("no {begin:?} in the doc"))
-        + begin.len();
-    let end = start + doc[start..].find("<!-- end -->").expect("end marker");
-    doc[start..end].to_string()
-}
-
 #[test]
 fn the_method_comparison_tables_are_current() {
-    let doc = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/docs/gaze3d-methods.md"
-    ))
-    .unwrap();
     let intrinsic = d435();
     let datasheet = d435().with_fov(FieldOfView {
         horizontal_rad: 87f64.to_radians(),
@@ -105,10 +92,6 @@ fn the_method_comparison_tables_are_current() {
         ("datasheet", table(&datasheet, &ANGLES_DEG, false)),
     ];
     for (name, text) in expected {
-        assert_eq!(
-            section(&doc, name),
-            text,
-            "table {name} in docs/gaze3d-methods.md is stale; expected:\n{text}"
-        );
+        common::doc::assert_table("docs/gaze3d-methods.md", name, &text);
     }
 }

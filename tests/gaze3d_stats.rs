@@ -24,10 +24,6 @@ fn draw(rng: &mut Pcg64, kind: usize) -> f64 {
     }
 }
 
-fn peer(request: &Value) -> Value {
-    common::peers::run_json(&["scipy", "numpy"], "gaze3d_scipy.py", request)
-}
-
 fn pair(v: &Value) -> (f64, f64) {
     (v[0].as_f64().unwrap(), v[1].as_f64().unwrap())
 }
@@ -78,7 +74,8 @@ fn statistics_agree_with_scipy() {
             (x, y)
         })
         .collect();
-    let answer = peer(&json!({"samples": samples, "anova": anova, "pairs": pairs}));
+    let answer =
+        common::peers::scipy_stats(&json!({"samples": samples, "anova": anova, "pairs": pairs}));
     for (i, values) in samples.iter().enumerate() {
         let s = summary(values).unwrap();
         let (mean, sd) = pair(&answer["summary"][i]);
@@ -140,7 +137,7 @@ fn the_papers_protocol_agrees_with_scipy() {
         "truth": [t.truth.x(), t.truth.y(), t.truth.z()],
         "samples": t.samples.iter().map(|p| [p.x(), p.y(), p.z()]).collect::<Vec<_>>(),
     })).collect::<Vec<_>>()});
-    let answer = &peer(&request)["protocol"];
+    let answer = &common::peers::scipy_stats(&request)["protocol"];
     let report = accuracy_report(&trials, &Protocol::default()).unwrap();
     for (i, e) in report.trials.iter().enumerate() {
         assert_close(

@@ -280,8 +280,12 @@ fn another_labs_session_replays_with_its_set_up_and_not_with_the_simulators() {
 
 #[test]
 fn the_demo_stores_the_simulators_set_up() {
+    use gazegrammar::sim::{Noise, SimConfig, calibrate, world};
     let summary = info(BufReader::new(File::open(demo()).unwrap()));
-    assert_eq!(summary.setup, Some(gazegrammar::sim::world::setup()));
+    // The demo's user is calibrated first; the set-up carries their TCP offset.
+    let config = calibrate::calibrated(&assist(), &SimConfig::new(1, 0, Noise::default())).unwrap();
+    assert_eq!(summary.setup, Some(world::setup_for(&config)));
+    assert_ne!(world::setup_for(&config), world::setup());
     let report = replay(BufReader::new(File::open(demo()).unwrap()), None).unwrap();
     assert_eq!(report.setup, "recorded (sim)");
     assert!(report.commands > 0);

@@ -1,6 +1,7 @@
-//! The simulated world end to end: the demo's two tasks under the default seed, determinism,
-//! a noise-free world where everything succeeds, and `gazegrammar demo` refusing every
-//! grammar `check` refuses before anything moves.
+//! The simulated world end to end: the demo's two tasks under the default seed (after the
+//! user's TCP offset calibration, as the demo does it), determinism, a noise-free world where
+//! everything succeeds, and `gazegrammar demo` refusing every grammar `check` refuses before
+//! anything moves.
 
 mod common;
 
@@ -9,19 +10,12 @@ use std::path::Path;
 use common::refusal::{self, POURS_A_FRUIT, assert_refused_as_check};
 
 use gazegrammar::sim::setup::load_assist;
-use gazegrammar::sim::{Noise, SimConfig, Task, World};
+use gazegrammar::sim::{Noise, SimConfig, Task, World, calibrate};
 
 fn world(seed: u64, noise: Noise) -> World {
-    World::new(
-        load_assist(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap(),
-        &["cup", "bowl"],
-        &SimConfig {
-            seed,
-            subject: 0,
-            noise,
-        },
-    )
-    .unwrap()
+    let verified = load_assist(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let config = calibrate::calibrated(&verified, &SimConfig::new(seed, 0, noise)).unwrap();
+    World::new(verified, &["cup", "bowl"], &config).unwrap()
 }
 
 fn run(seed: u64, noise: Noise) -> (Vec<String>, Vec<bool>, World) {

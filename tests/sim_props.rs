@@ -14,11 +14,7 @@ fn world(seed: u64, subject: u64, noise: Noise) -> World {
     World::new(
         load_assist(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap(),
         &["cup", "bowl"],
-        &SimConfig {
-            seed,
-            subject,
-            noise,
-        },
+        &SimConfig::new(seed, subject, noise),
     )
     .unwrap()
 }

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use clap::{Args, ValueEnum};
 
 use gazegrammar::sim::depth::ImageMode;
-use gazegrammar::sim::{Line, Noise, SimConfig, Task, World};
+use gazegrammar::sim::{Line, Noise, SimConfig, Task, World, calibrate};
 
 /// Arguments of `gazegrammar demo`.
 #[derive(Args, Debug)]
@@ -81,10 +81,13 @@ pub fn run(args: &DemoArgs) -> ExitCode {
     } else {
         Noise::default()
     };
-    let config = SimConfig {
-        seed: args.seed,
-        subject: 0,
-        noise,
+    // The user's TCP offset calibration comes first, as for the paper's participants.
+    let config = match calibrate::calibrated(&verified, &SimConfig::new(args.seed, 0, noise)) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
     };
     let images = args.depth_images.then_some(ImageMode {
         decimation: args.depth_image_decimation,
@@ -106,6 +109,7 @@ pub fn run(args: &DemoArgs) -> ExitCode {
         [&args.grammar, &args.objects, &args.actions],
         &settings,
         &verified,
+        &config,
     ) {
         Ok(r) => r,
         Err(e) => {
@@ -145,6 +149,17 @@ pub fn run(args: &DemoArgs) -> ExitCode {
         // A closed stdout (a pipe into `head`) just ends the narration.
         let _ = writeln!(stdout, "{line}");
     };
+    if let Some([x, y, z]) = config.tcp_offset_m {
+        print(Line {
+            time_s: 0.0,
+            text: format!(
+                "calibration: the user looked at a cup held at the hand; TCP offset ({:.1}, {:.1}, {:.1}) cm",
+                x * 100.0,
+                y * 100.0,
+                z * 100.0
+            ),
+        });
+    }
     let mut all_ok = true;
     for &task in tasks {
         print(Line {

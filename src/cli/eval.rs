@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Args, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use gazegrammar::eval::{gaze, tasks};
+use gazegrammar::eval::{budget, fit, gaze, tasks};
 use gazegrammar::machine::Verified;
 use gazegrammar::session::Recorder;
 use gazegrammar::sim::Noise;
@@ -15,6 +15,10 @@ use gazegrammar::sim::Noise;
 #[derive(Args, Debug)]
 #[command(after_help = "Examples:\n  \
     gazegrammar eval gaze --svg gaze.svg\n  \
+    gazegrammar eval gaze --method paper-fov\n  \
+    gazegrammar eval gaze --budget --svg budget.svg\n  \
+    gazegrammar eval fit --evaluations 600\n  \
+    gazegrammar eval tasks --no-tcp-calibration\n  \
     gazegrammar eval tasks --format json > tasks.json\n  \
     gazegrammar eval tasks --subjects 2 --repeats 2 --no-noise\n  \
     gazegrammar eval tasks --record target/trials   # one MCAP file per trial")]
@@ -54,6 +58,26 @@ enum Experiment {
         /// Targets per subject (the paper: 10).
         #[arg(long, default_value_t = 10)]
         targets: usize,
+        /// Which deprojection method(s) to report.
+        #[arg(long, value_enum, default_value_t = MethodChoice::Both)]
+        method: MethodChoice,
+        /// The error budget instead: the experiment with each source of 3D gaze error alone
+        /// and with each removed, for both methods.
+        #[arg(long)]
+        budget: bool,
+    },
+    /// Fit the gaze budget's unknowns to the paper's accuracy figures (a seeded search; the
+    /// objective is written in `eval::fit`); prints the best unknowns and their score.
+    Fit {
+        /// The experiment's seeds the objective averages over.
+        #[arg(long, value_delimiter = ',', default_values_t = [1u64, 2, 3, 4, 5])]
+        seeds: Vec<u64>,
+        /// Random points before the pattern search (`--seed` seeds them).
+        #[arg(long, default_value_t = fit::FitConfig::default().samples)]
+        samples: usize,
+        /// Evaluations in all (each runs the experiment once per seed).
+        #[arg(long, default_value_t = fit::FitConfig::default().evaluations)]
+        evaluations: usize,
     },
     /// The integrated system: participants x repeats x {PP, PPP}.
     Tasks {
@@ -67,7 +91,22 @@ enum Experiment {
         /// replay` and Foxglove read them).
         #[arg(long, value_name = "DIR")]
         record: Option<PathBuf>,
+        /// Skip each participant's TCP offset calibration (every reach then uses the nominal
+        /// palm offset), to see what the calibration buys.
+        #[arg(long)]
+        no_tcp_calibration: bool,
     },
+}
+
+/// The deprojection methods to report.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum MethodChoice {
+    /// Both, side by side.
+    Both,
+    /// The calibrated pinhole model.
+    Pinhole,
+    /// The paper's field-of-view method.
+    PaperFov,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -92,7 +131,40 @@ pub fn run(args: &EvalArgs) -> ExitCode {
         Noise::default()
     };
     let (text, svg) = match args.experiment {
-        Experiment::Gaze { subjects, targets } => {
+        Experiment::Gaze {
+            subjects,
+            targets,
+            method,
+            budget: true,
+        } => {
+            let experiment = gaze::GazeExperiment {
+                subjects,
+                targets,
+                seed: args.seed,
+                noise,
+                ..Default::default()
+            };
+            let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+            let report = match budget::run(&experiment, &verified, threads) {
+                Ok(r) => r,
+                Err(e) => return fail(&e),
+            };
+            if method != MethodChoice::Both {
+                eprintln!("note: --budget reports both methods");
+            }
+            let text = match args.format {
+                Format::Table => budget::table(&report),
+                Format::Json => json(&report),
+                Format::Csv => budget::csv(&report),
+            };
+            (text, budget::chart(&report))
+        }
+        Experiment::Gaze {
+            subjects,
+            targets,
+            method,
+            budget: false,
+        } => {
             let experiment = gaze::GazeExperiment {
                 subjects,
                 targets,
@@ -101,10 +173,18 @@ pub fn run(args: &EvalArgs) -> ExitCode {
                 ..Default::default()
             };
             let bar = Progress::new("targets");
-            let report = match gaze::run(&experiment, &verified, &mut |d, n| bar.set(d, n)) {
+            let mut report = match gaze::run(&experiment, &verified, &mut |d, n| bar.set(d, n)) {
                 Ok(r) => r,
                 Err(e) => return fail(&e),
             };
+            let keep = match method {
+                MethodChoice::Both => None,
+                MethodChoice::Pinhole => Some("pinhole"),
+                MethodChoice::PaperFov => Some("paper-fov"),
+            };
+            report
+                .methods
+                .retain(|m| keep.is_none_or(|k| m.method == k));
             let text = match args.format {
                 Format::Table => gaze::table(&report),
                 Format::Json => json(&report),
@@ -112,16 +192,51 @@ pub fn run(args: &EvalArgs) -> ExitCode {
             };
             (text, gaze::chart(&report))
         }
+        Experiment::Fit {
+            ref seeds,
+            samples,
+            evaluations,
+        } => {
+            let config = fit::FitConfig {
+                seeds: seeds.clone(),
+                seed: args.seed,
+                samples,
+                evaluations,
+                threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            };
+            let base = gaze::GazeExperiment {
+                noise,
+                ..Default::default()
+            };
+            let start = fit::start();
+            let bar = Progress::new("evaluations");
+            let found = fit::search(&start, &base, &config, &verified, &mut |d, best| {
+                bar.set(d, evaluations);
+                bar.0.set_message(format!("{:.3}", best.total));
+            });
+            let found = match found {
+                Ok(f) => f,
+                Err(e) => return fail(&e),
+            };
+            let text = match args.format {
+                Format::Table | Format::Csv => fit::table(&found),
+                Format::Json => json(&found),
+            };
+            print!("{text}");
+            return ExitCode::SUCCESS;
+        }
         Experiment::Tasks {
             subjects,
             repeats,
             ref record,
+            no_tcp_calibration,
         } => {
             let experiment = tasks::TaskExperiment {
                 subjects,
                 repeats,
                 seed: args.seed,
                 noise,
+                tcp_calibration: !no_tcp_calibration,
             };
             let bar = Progress::new("trials");
             let progress = &mut |d, n| bar.set(d, n);
@@ -175,7 +290,8 @@ struct Progress(ProgressBar);
 impl Progress {
     fn new(unit: &str) -> Self {
         let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
-        let template = format!("{{bar:40}} {{pos}}/{{len}} {unit}, {{elapsed}} (eta {{eta}})");
+        let template =
+            format!("{{bar:40}} {{pos}}/{{len}} {unit}, {{elapsed}} (eta {{eta}}) {{msg}}");
         if let Ok(style) = ProgressStyle::with_template(&template) {
             bar.set_style(style);
         }
@@ -219,15 +335,16 @@ impl tasks::TrialRecorders for TrialFiles<'_> {
         let settings = [
             ("experiment", "tasks".to_string()),
             ("experiment_seed", self.experiment.seed.to_string()),
-            ("seed", trial.seed.to_string()),
+            ("seed", trial.config.seed.to_string()),
             ("subject", trial.subject.to_string()),
             ("task", trial.task.code().to_string()),
             ("repeat", trial.repeat.to_string()),
             ("noise", (self.experiment.noise != Noise::off()).to_string()),
         ];
         let path = self.dir.join(name);
-        let shared = super::record::create(&path, self.files, &settings, self.verified)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let shared =
+            super::record::create(&path, self.files, &settings, self.verified, &trial.config)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
         self.open = Some(shared.clone());
         Ok(Box::new(shared))
     }

@@ -11,18 +11,21 @@ use std::rc::Rc;
 use gazegrammar::machine::Verified;
 use gazegrammar::record::writer::create_file;
 use gazegrammar::record::{McapRecorder, Provenance};
-use gazegrammar::sim::world::setup;
+use gazegrammar::sim::SimConfig;
+use gazegrammar::sim::world::setup_for;
 
 /// The demo's recorder, shared so it can be finished after the run.
 pub type Shared = Rc<RefCell<McapRecorder<BufWriter<File>>>>;
 
-/// Opens the recording of a simulated session at `path`, storing the grammar, objects and
-/// actions files (`[grammar, objects, actions]`) and the `settings`.
+/// Opens the recording at `path` of a simulated session made with `config`, storing the
+/// grammar, objects and actions files (`[grammar, objects, actions]`), the set-up and the
+/// `settings`.
 pub fn create(
     path: &Path,
     [grammar, objects, actions]: [&Path; 3],
     settings: &[(&str, String)],
     verified: &Verified,
+    config: &SimConfig,
 ) -> Result<Shared, String> {
     let machine = verified.machine();
     let mut metadata = BTreeMap::from([
@@ -36,7 +39,7 @@ pub fn create(
         path,
         machine,
         &verified.catalog().objects,
-        &setup(),
+        &setup_for(config),
         &provenance,
     )
     .map_err(|e| e.to_string())?;

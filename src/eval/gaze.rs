@@ -19,6 +19,7 @@ use crate::perception::camera::Method;
 use crate::perception::frames::{Base, Point3};
 use crate::sim::rig::EYE_M;
 use crate::sim::scene::{Solid, Thing};
+use crate::sim::world::STEP_S;
 use crate::sim::{Noise, SimConfig, World, WorldError};
 
 /// The experiment's size and seed.
@@ -34,6 +35,9 @@ pub struct GazeExperiment {
     pub seed: u64,
     /// Noise levels.
     pub noise: Noise,
+    /// The share of the way from the resting aim to a target that the head turns; the eyes
+    /// turn the rest.
+    pub head_share: f64,
 }
 
 impl Default for GazeExperiment {
@@ -45,6 +49,7 @@ impl Default for GazeExperiment {
             protocol: Protocol::default(),
             seed: 1,
             noise: Noise::default(),
+            head_share: HEAD_SHARE,
         }
     }
 }
@@ -53,10 +58,31 @@ impl Default for GazeExperiment {
 pub const TARGET_RANGE_M: [[f64; 2]; 3] = [[0.25, 0.80], [0.15, 0.75], [0.35, 0.75]];
 /// Published gaze points per second.
 const PUBLISH_HZ: f64 = 10.0;
+/// The longest a target may take to give its samples, simulated seconds.
+const TARGET_LIMIT_S: f64 = 30.0;
+
+/// Why the experiment stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum GazeRunError {
+    /// A subject's world failed.
+    #[error(transparent)]
+    World(#[from] WorldError),
+    /// A target gave too few 3D gaze points (the gaze missed it, or its depth was lost).
+    #[error("subject {subject}, target {target}: only {got} 3D gaze points in {TARGET_LIMIT_S} s")]
+    NoSamples {
+        /// Subject, from 1.
+        subject: usize,
+        /// Target, from 1.
+        target: usize,
+        /// Gaze points it gave.
+        got: usize,
+    },
+}
 /// Side of the square target on the tool, metres.
-const TARGET_SIDE_M: f64 = 0.04;
-/// The head turns this fraction of the way to a target; the eyes do the rest.
-const HEAD_SHARE: f64 = 0.6;
+const TARGET_SIDE_M: f64 = 0.08;
+/// The head turns this share of the way to a target, the eyes the rest (fitted with the
+/// budget, `eval::fit`: people turn the head for most of a large gaze shift).
+pub const HEAD_SHARE: f64 = 0.9;
 
 /// A paper-frame point (depth, side, height) in the base frame.
 fn paper_to_base(p: [f64; 3]) -> Point3<Base> {
@@ -96,8 +122,21 @@ pub struct MethodReport {
     pub spearman: Option<[[f64; 2]; 3]>,
     /// Why a statistic is missing, if one is.
     pub statistics_error: Option<String>,
-    /// Every trial's Euclidean error, metres (subject, error).
-    pub trials: Vec<(usize, f64)>,
+    /// Every trial, in the paper's axes.
+    pub trials: Vec<TrialResult>,
+}
+
+/// One target's result, in the paper's axes (depth, side, height), metres.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TrialResult {
+    /// Subject, from 0.
+    pub subject: usize,
+    /// Where the target was.
+    pub truth_m: [f64; 3],
+    /// The averaged gaze point minus the truth.
+    pub error_m: [f64; 3],
+    /// The Euclidean error.
+    pub euclidean_m: f64,
 }
 
 /// The experiment's result.
@@ -131,23 +170,19 @@ pub fn run(
     experiment: &GazeExperiment,
     verified: &Verified,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<GazeReport, WorldError> {
+) -> Result<GazeReport, GazeRunError> {
     let total = experiment.subjects * experiment.targets;
     let methods = [Method::Pinhole, Method::PaperFov];
     let mut trials: [Vec<Trial>; 2] = [Vec::new(), Vec::new()];
     let mut simulated_s = 0.0;
     for subject in 0..experiment.subjects {
-        let config = SimConfig {
-            seed: experiment.seed,
-            subject: subject as u64 + 1,
-            noise: experiment.noise,
-        };
+        let config = SimConfig::new(experiment.seed, subject as u64 + 1, experiment.noise);
         let mut world = World::new(verified.clone(), &[], &config)?;
         let mut targets = Pcg64::seed_from_u64(experiment.seed.wrapping_add(1000 + subject as u64));
         let label = world.scene.table.label.clone();
         let neutral = paper_to_base([0.5, 0.45, 0.55]).coords;
         let mut previous = neutral;
-        for _ in 0..experiment.targets {
+        for target in 0..experiment.targets {
             let p: [f64; 3] = std::array::from_fn(|i| {
                 targets.random_range(TARGET_RANGE_M[i][0]..TARGET_RANGE_M[i][1])
             });
@@ -165,7 +200,8 @@ pub fn run(
                 held: false,
                 upright: true,
             }];
-            let head_aim = Point3::<Base>::from_vector(neutral + (c - neutral) * HEAD_SHARE);
+            let head_aim =
+                Point3::<Base>::from_vector(neutral + (c - neutral) * experiment.head_share);
             world.aim_head(&head_aim, crate::sim::rig::camera().intrinsics().ppx);
             let mut samples: [Vec<Point3<Base>>; 2] = [Vec::new(), Vec::new()];
             let start = world.now_s();
@@ -173,16 +209,20 @@ pub fn run(
             let mut next_publish = start;
             let last = Point3::from_vector(previous);
             while samples[0].len() < experiment.protocol.samples_per_target {
+                if world.now_s() - start > TARGET_LIMIT_S {
+                    return Err(GazeRunError::NoSamples {
+                        subject: subject + 1,
+                        target: target + 1,
+                        got: samples[0].len(),
+                    });
+                }
                 let gaze = if world.now_s() - start < saccade_s {
                     last
                 } else {
                     truth
                 };
-                world.step(&gaze, &mut |_| {})?;
-                if world.now_s() + 1e-9 < next_publish {
-                    continue;
-                }
-                let Some((sample, roi)) = world.last_input.clone() else {
+                let publish = world.now_s() + STEP_S + 1e-9 >= next_publish;
+                let Some((sample, roi)) = world.look_step(&gaze, publish) else {
                     continue;
                 };
                 let points: Vec<_> = methods
@@ -277,7 +317,15 @@ fn method_report(method: Method, trials: &[Trial], experiment: &GazeExperiment) 
         anova,
         spearman,
         statistics_error,
-        trials: errors.iter().map(|e| (e.subject, e.euclidean_m)).collect(),
+        trials: errors
+            .iter()
+            .map(|e| TrialResult {
+                subject: e.subject,
+                truth_m: base_to_paper(&e.truth.coords).into(),
+                error_m: base_to_paper(&e.error_m).into(),
+                euclidean_m: e.euclidean_m,
+            })
+            .collect(),
     }
 }
 

@@ -194,7 +194,7 @@ impl SimDepthCamera {
                     Some(_) if edge && chance(&mut self.rng, self.noise.depth_edge_hole_rate) => 0,
                     Some(z) => {
                         let noisy =
-                            z + gaussian(&mut self.rng, self.noise.depth_rms_per_m2 * z * z);
+                            z + gaussian(&mut self.rng, self.noise.gaze.depth_rms_per_m2 * z * z);
                         (noisy / UNIT_M).round().clamp(0.0, f64::from(u16::MAX)) as u16
                     }
                     None => 0,

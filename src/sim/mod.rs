@@ -4,6 +4,8 @@
 //! session with its real data types; a simulated user who inspects and commands by gaze.
 //! Every random stream is seeded: the same seed gives the same run, byte for byte.
 
+pub mod budget;
+pub mod calibrate;
 pub mod depth;
 pub mod detector;
 pub mod eye;
@@ -19,5 +21,5 @@ pub mod world;
 
 pub use narrate::Line;
 pub use noise::Noise;
-pub use task::{Action, Failure, Task, TaskOutcome};
+pub use task::{Action, Failure, Origin, Task, TaskOutcome};
 pub use world::{SimConfig, World, WorldError};

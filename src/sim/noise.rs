@@ -1,25 +1,25 @@
-//! The simulator's noise levels, each from a published figure or the paper, and one switch
-//! to turn them all off (the pipeline itself must then add no error).
+//! The simulator's noise: the 3D gaze error budget ([`GazeBudget`]), the other device
+//! imperfections, the user's timing, and the hand's failure model ([`HandFailures`]); one
+//! switch turns them all off (the pipeline itself must then add no error).
 
 use rand::RngExt;
 use rand_pcg::Pcg64;
+use serde::Serialize;
 
-/// Every noise source of the simulated devices and user.
-#[derive(Clone, Copy, Debug, PartialEq)]
+pub use super::budget::GazeBudget;
+
+/// Every noise source of the simulated devices, user and hand.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Noise {
-    /// Eye tracker: SD of each subject's constant angular bias per axis, radians (SMI ETG
-    /// 2W: about 0.5° typical accuracy, i.e. a mean error of 0.5° over both axes).
-    pub gaze_bias_rad: f64,
-    /// Eye tracker: SD of the sample-to-sample angular noise per axis, radians.
-    pub gaze_jitter_rad: f64,
-    /// Eye tracker: extra vertical error per radian of upward gaze (eyelids cover the pupil).
-    pub gaze_upward_gain: f64,
+    /// Every source of 3D gaze error.
+    pub gaze: GazeBudget,
+    /// The hand's failures that the simulation does not produce itself.
+    pub hand: HandFailures,
     /// Eye tracker: mean time between blinks, seconds (0 = no blinks).
     pub blink_interval_s: f64,
-    /// Eye tracker: fraction of samples with low confidence.
+    /// Eye tracker: fraction of samples with low confidence (their angular error is the
+    /// budget's `eye_outlier_rad`).
     pub low_confidence_rate: f64,
-    /// Depth camera: RMS depth error per squared metre of depth (D435: about 2% at 2 m).
-    pub depth_rms_per_m2: f64,
     /// Depth camera: chance that a pixel on a depth edge has no data.
     pub depth_edge_hole_rate: f64,
     /// Detector: SD of each box edge, pixels.
@@ -28,42 +28,59 @@ pub struct Noise {
     pub miss_rate: f64,
     /// Detector: chance an object gets another class's label in a frame.
     pub label_error_rate: f64,
-    /// Motion capture: SD of the position, metres (OptiTrack: sub-millimetre).
-    pub mocap_position_m: f64,
-    /// Motion capture: SD of the orientation, radians.
-    pub mocap_rotation_rad: f64,
-    /// User: amplitude of the natural head sway, metres.
-    pub head_sway_m: f64,
-    /// Hand: chance a grasp fails even with the hand in place.
-    pub grasp_failure_rate: f64,
-    /// Hand: chance the vessel slips out during a pour.
-    pub pour_slip_rate: f64,
-    /// Hand: chance the vessel turns in the grasp during a pour (put down not upright).
-    pub pour_turn_rate: f64,
     /// User: SD of the extra time before each act, seconds.
     pub timing_sd_s: f64,
 }
 
+/// The hand's failure model: what goes wrong with the hand and the wrist attachment that the
+/// simulation has no physics for, at the rates of the paper's own failure counts (its
+/// Table III and the text below it: 5 participants × 5 repeats of PP and of PPP). These
+/// rates are put in, not reproduced; `eval tasks` reports the failures they cause apart
+/// from the ones the simulation produces on its own.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct HandFailures {
+    /// A grasp fails with the hand in place: 2 missed grasps in 50 (PP 1 of 25, PPP 1 of 25).
+    pub grasp_miss_rate: f64,
+    /// The cup slips out during the pour: 2 of the 24 pours ("pouring orientation change
+    /// led to dropping the cup"; Pour 91.7%).
+    pub pour_slip_rate: f64,
+    /// The cup turns in the grasp during the pour and is put down not upright: 3 of the 22
+    /// final drops of PPP.
+    pub pour_turn_rate: f64,
+}
+
+impl HandFailures {
+    /// The rates of the paper's failure counts.
+    pub fn paper() -> Self {
+        HandFailures {
+            grasp_miss_rate: 2.0 / 50.0,
+            pour_slip_rate: 2.0 / 24.0,
+            pour_turn_rate: 3.0 / 22.0,
+        }
+    }
+
+    /// A hand that never fails on its own.
+    pub fn off() -> Self {
+        HandFailures {
+            grasp_miss_rate: 0.0,
+            pour_slip_rate: 0.0,
+            pour_turn_rate: 0.0,
+        }
+    }
+}
+
 impl Default for Noise {
-    /// The default levels.
+    /// The default levels: the fitted gaze budget, the paper's hand failures.
     fn default() -> Self {
         Noise {
-            gaze_bias_rad: 0.4_f64.to_radians(),
-            gaze_jitter_rad: 0.3_f64.to_radians(),
-            gaze_upward_gain: 0.05,
+            gaze: GazeBudget::paper(),
+            hand: HandFailures::paper(),
             blink_interval_s: 4.0,
             low_confidence_rate: 0.03,
-            depth_rms_per_m2: 0.01,
             depth_edge_hole_rate: 0.5,
             box_jitter_px: 2.0,
             miss_rate: 0.03,
             label_error_rate: 0.005,
-            mocap_position_m: 0.0003,
-            mocap_rotation_rad: 0.05_f64.to_radians(),
-            head_sway_m: 0.005,
-            grasp_failure_rate: 0.02,
-            pour_slip_rate: 0.05,
-            pour_turn_rate: 0.07,
             timing_sd_s: 0.2,
         }
     }
@@ -73,22 +90,14 @@ impl Noise {
     /// No noise at all: ideal devices, a steady head, a perfect hand.
     pub fn off() -> Self {
         Noise {
-            gaze_bias_rad: 0.0,
-            gaze_jitter_rad: 0.0,
-            gaze_upward_gain: 0.0,
+            gaze: GazeBudget::off(),
+            hand: HandFailures::off(),
             blink_interval_s: 0.0,
             low_confidence_rate: 0.0,
-            depth_rms_per_m2: 0.0,
             depth_edge_hole_rate: 0.0,
             box_jitter_px: 0.0,
             miss_rate: 0.0,
             label_error_rate: 0.0,
-            mocap_position_m: 0.0,
-            mocap_rotation_rad: 0.0,
-            head_sway_m: 0.0,
-            grasp_failure_rate: 0.0,
-            pour_slip_rate: 0.0,
-            pour_turn_rate: 0.0,
             timing_sd_s: 0.0,
         }
     }

@@ -81,6 +81,26 @@ pub fn head_at_rest() -> Isometry<Head, Base> {
     camera_to_base * camera_to_head().inverse()
 }
 
+/// How the real set-up differs from what the session is told ([`camera_to_head`],
+/// [`base_to_world`]): the calibrations' errors of [`super::budget`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigErrors {
+    /// The true camera in the camera frame the rigid body implies.
+    pub rigid_body: Isometry<Camera, Camera>,
+    /// The base frame the world-to-robot calibration implies, relative to the true base.
+    pub world_to_robot: Isometry<Base, Base>,
+}
+
+impl RigErrors {
+    /// A set-up calibrated perfectly.
+    pub fn none() -> Self {
+        RigErrors {
+            rigid_body: Isometry::identity(),
+            world_to_robot: Isometry::identity(),
+        }
+    }
+}
+
 /// The user's head: where it aims now and its natural sway.
 #[derive(Clone, Debug)]
 pub struct SimHead {
@@ -88,11 +108,13 @@ pub struct SimHead {
     rotation: UnitQuaternion<f64>,
     sway_m: f64,
     phases: [f64; 6],
+    errors: RigErrors,
 }
 
 impl SimHead {
-    /// A head at the nominal position looking at the grid, swaying by `sway_m`.
-    pub fn new(sway_m: f64, rng: &mut Pcg64) -> Self {
+    /// A head at the nominal position looking at the grid, swaying by `sway_m`, on a rig
+    /// with `errors`.
+    pub fn new(sway_m: f64, errors: RigErrors, rng: &mut Pcg64) -> Self {
         let eye = Vector3::from(EYE_M);
         let camera = camera();
         let rotation = look_at(
@@ -106,6 +128,7 @@ impl SimHead {
             rotation,
             sway_m,
             phases: std::array::from_fn(|_| rng.random_range(0.0..std::f64::consts::TAU)),
+            errors,
         }
     }
 
@@ -142,8 +165,14 @@ impl SimHead {
         ))
     }
 
-    /// The true head (rigid body) pose in the world at `time_s`.
+    /// The true head (rigid body) pose in the world at `time_s`: where the motion capture
+    /// sees the rigid body, given where the camera really is.
     pub fn head_to_world(&self, time_s: f64) -> Isometry<Head, World> {
-        base_to_world() * self.camera_to_base(time_s) * camera_to_head().inverse()
+        let e = &self.errors;
+        base_to_world()
+            * e.world_to_robot
+            * self.camera_to_base(time_s)
+            * e.rigid_body
+            * camera_to_head().inverse()
     }
 }

@@ -10,7 +10,7 @@ use super::narrate::Line;
 use super::rig::{self, EYE_M};
 use super::scene::{self, Scene, Solid};
 use super::sight;
-use super::world::{World, WorldError, surface_distance};
+use super::world::{Grip, World, WorldError, surface_distance};
 use crate::engine::{EventKind, IgnoreReason};
 use crate::perception::frames::{Base, Point3};
 
@@ -86,24 +86,61 @@ pub enum Failure {
     NoCommand(String),
     /// The hand ended too far from where the user looked, metres.
     ReachMissed(f64),
-    /// The hand closed but did not hold the cup.
+    /// The reach ended near the cup, but the palm was too far from it to close on it,
+    /// metres.
+    GraspTooFar(f64),
+    /// The hand was in place and closed, but did not hold the cup (the hand's failure model).
     MissedGrasp,
-    /// The cup slipped out during the pour.
+    /// The cup slipped out during the pour (the hand's failure model).
     SlipDuringPour,
     /// The cup came to rest outside the target box.
     DropOutsideBox,
-    /// The cup came to rest in the box but not upright.
+    /// The cup came to rest in the box but not upright (turned in the grasp during the pour:
+    /// the hand's failure model).
     NotUpright,
     /// The machine did not end in its initial state.
     NotIdle(String),
 }
 
+/// Where a failure comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+pub enum Origin {
+    /// Put in: the hand's failure model, at the rates of the paper's failure counts
+    /// ([`super::noise::HandFailures`]).
+    Assumed,
+    /// Produced by the simulation on its own: gaze, intent, reach, grasp geometry.
+    Simulated,
+}
+
+impl Origin {
+    /// How tables name it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Origin::Assumed => "assumed",
+            Origin::Simulated => "simulated",
+        }
+    }
+}
+
 impl Failure {
+    /// Whether the hand's failure model put the failure in or the simulation produced it.
+    pub fn origin(&self) -> Origin {
+        match self {
+            Failure::MissedGrasp | Failure::SlipDuringPour | Failure::NotUpright => Origin::Assumed,
+            Failure::NoCommand(_)
+            | Failure::ReachMissed(_)
+            | Failure::GraspTooFar(_)
+            | Failure::DropOutsideBox
+            | Failure::NotIdle(_) => Origin::Simulated,
+        }
+    }
+
     /// A short cause for tables.
     pub fn cause(&self) -> String {
         match self {
             Failure::NoCommand(why) => format!("no command: {why}"),
             Failure::ReachMissed(d) => format!("reach missed by {:.1} cm", d * 100.0),
+            Failure::GraspTooFar(d) => format!("palm {:.1} cm from the cup", d * 100.0),
             Failure::MissedGrasp => "missed grasp".to_string(),
             Failure::SlipDuringPour => "slip during pour".to_string(),
             Failure::DropOutsideBox => "drop outside the target box".to_string(),
@@ -519,8 +556,8 @@ impl World {
                     self.watch(out)?;
                     // The reach is good if the hand ended by the cup, or held it anyway.
                     match self.hand_log.closes.get(closes) {
-                        Some(d) if *d <= 0.04 || self.scene.things[0].held => None,
-                        Some(d) => Some(Failure::ReachMissed(*d)),
+                        Some(c) if c.distance_m <= 0.04 || self.scene.things[0].held => None,
+                        Some(c) => Some(Failure::ReachMissed(c.distance_m)),
                         None => Some(Failure::NoCommand(
                             "the plan did not close the hand".to_string(),
                         )),
@@ -544,7 +581,10 @@ impl World {
         let held = self.scene.things[0].held && self.engine().held().is_some();
         actions.push((Action::Grasp, held));
         if !held {
-            return Ok(Some(Failure::MissedGrasp));
+            return Ok(Some(match self.hand_log.closes.last() {
+                Some(c) if c.grip == Grip::TooFar => Failure::GraspTooFar(c.distance_m),
+                _ => Failure::MissedGrasp,
+            }));
         }
         let mut next_reach = Action::Reach2;
         if task == Task::PickPourPlace {

@@ -6,13 +6,14 @@ use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
+use super::budget::{Participant, world_to_robot_error};
 use super::depth::{ImageMode, SimDepthCamera};
 use super::detector::SimDetector;
 use super::eye::{self, SimEyeTracker};
 use super::mocap::SimMocap;
 use super::narrate::{Line, Narrator};
 use super::noise::{Noise, chance, gaussian};
-use super::rig::{self, SimHead};
+use super::rig::{self, RigErrors, SimHead};
 use super::scene::{Scene, SceneError, Solid};
 use crate::catalog::Catalog;
 use crate::drivers::sim::{
@@ -26,13 +27,14 @@ use crate::engine::{
 use crate::machine::verify::rotation::RotationLimits;
 use crate::machine::{Machine, Verified};
 use crate::perception::camera::Method;
-use crate::perception::frames::{Base, Point3};
+use crate::perception::eyetracker::GazeSample;
+use crate::perception::frames::{Base, Camera, Isometry, Point3};
 use crate::perception::gaze3d::GazeRig;
 use crate::perception::grasp_classifier::GraspCalibration;
 use crate::perception::head_pose::PoseLimits;
 use crate::perception::observer::ObserverConfig;
 use crate::session::setup::{ArmSetup, DepthSetup, GloveKind};
-use crate::session::{NoRecorder, Recorder, Session, Setup, SetupError};
+use crate::session::{DepthRoi, NoRecorder, Recorder, Session, Setup, SetupError};
 
 /// The simulation's time step: one gaze sample, seconds.
 pub const STEP_S: f64 = 1.0 / eye::RATE_HZ;
@@ -42,12 +44,35 @@ pub const PALM_OFFSET_M: [f64; 3] = [0.0, 0.0, -0.12];
 /// What a simulated session is made of.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimConfig {
-    /// Seed of every random stream.
+    /// Seed of this run's random streams (the scene, the user's timing, the devices' noise).
     pub seed: u64,
-    /// The subject (their eye-tracker bias and timing come from it).
+    /// The subject.
     pub subject: u64,
     /// Noise levels.
     pub noise: Noise,
+    /// Seed of what an experiment keeps across its runs: the lab's world-to-robot
+    /// calibration and each participant's own error (their eye-tracker bias, their
+    /// three-point calibration), so that the same cohort and subject are the same person in
+    /// the same lab in every trial.
+    pub cohort: u64,
+    /// The participant's calibrated TCP offset (gaze point on the hand − TCP, base frame,
+    /// metres; [`super::calibrate`]), applied to every reach through the rig
+    /// ([`gaze_rig_for`]); `None`: not calibrated (the nominal palm offset
+    /// [`PALM_OFFSET_M`] alone).
+    pub tcp_offset_m: Option<[f64; 3]>,
+}
+
+impl SimConfig {
+    /// A run with `seed` for `subject`: the cohort is the seed, no TCP offset calibration.
+    pub fn new(seed: u64, subject: u64, noise: Noise) -> Self {
+        SimConfig {
+            seed,
+            subject,
+            noise,
+            cohort: seed,
+            tcp_offset_m: None,
+        }
+    }
 }
 
 /// Why a world cannot be built.
@@ -65,6 +90,9 @@ pub enum WorldError {
     /// The engine refused an input (a bug of the simulator's clock).
     #[error("input refused: {0}")]
     Input(#[from] crate::engine::InputError),
+    /// The participant's TCP offset calibration gave no offset.
+    #[error("TCP offset calibration: {0}")]
+    Calibration(#[from] crate::perception::calibration::TcpOffsetError),
 }
 
 /// The engine's configuration for the simulated set-up.
@@ -136,11 +164,32 @@ pub fn body() -> BodyModel {
     }
 }
 
+/// What came of one glove close.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Grip {
+    /// The hand holds the object.
+    Held,
+    /// The palm was too far from the object to close on it (the simulation's own geometry).
+    TooFar,
+    /// The hand was in place, but the hand's failure model made the grasp fail
+    /// ([`super::noise::HandFailures::grasp_miss_rate`]).
+    Failed,
+}
+
+/// One glove close.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Close {
+    /// The palm's distance to the nearest graspable surface, metres.
+    pub distance_m: f64,
+    /// What came of it.
+    pub grip: Grip,
+}
+
 /// What the hand did, for judging the actions of a task.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct HandLog {
-    /// At each glove close: the palm's distance to the nearest graspable surface, metres.
-    pub closes: Vec<f64>,
+    /// Each glove close near a graspable object.
+    pub closes: Vec<Close>,
     /// At each pour's first tilt: the palm's position.
     pub pours: Vec<Point3<Base>>,
     /// At each glove open: the palm's position.
@@ -177,6 +226,8 @@ pub struct World {
     hand: HandContents,
     held_offset: Vector3<f64>,
     slip_at_s: Option<f64>,
+    /// The axis of the last tool rotation that tilted into a pour, until it turns back.
+    tilt: Option<nalgebra::Unit<Vector3<f64>>>,
     noise: Noise,
     config: SimConfig,
     rng: Pcg64,
@@ -191,6 +242,11 @@ struct DepthImages {
     camera: SimDepthCamera,
     period: u64,
 }
+
+/// The stream of a participant's own error (drawn from the cohort's seed).
+const PARTICIPANT_STREAM: u64 = 20;
+/// The stream of the lab's calibrations (drawn from the cohort's seed).
+const LAB_STREAM: u64 = 21;
 
 fn stream(seed: u64, subject: u64, index: u64) -> Pcg64 {
     Pcg64::seed_from_u64(
@@ -229,9 +285,23 @@ impl World {
             ..SimGloveConfig::default()
         });
         let hand = glove.contents();
-        let session = session(verified, glove, recorder)?;
+        let session = session(verified, config, glove, recorder)?;
         let noise = config.noise;
         let mut head_rng = stream(config.seed, config.subject, 2);
+        let budget = &noise.gaze;
+        let participant = Participant::draw(
+            budget,
+            &camera,
+            &mut stream(config.cohort, config.subject, PARTICIPANT_STREAM),
+        );
+        let errors = RigErrors {
+            rigid_body: budget.rigid_body_error(),
+            world_to_robot: world_to_robot_error(
+                budget,
+                &rig::base_to_world(),
+                &mut stream(config.cohort, 0, LAB_STREAM),
+            ),
+        };
         Ok(World {
             session,
             scene,
@@ -240,15 +310,21 @@ impl World {
             last_observation: None,
             last_detections: None,
             last_input: None,
-            head: SimHead::new(noise.head_sway_m, &mut head_rng),
-            eye: SimEyeTracker::new(noise, camera, stream(config.seed, config.subject, 3)),
+            head: SimHead::new(budget.head_sway_m, errors, &mut head_rng),
+            eye: SimEyeTracker::new(
+                noise,
+                camera,
+                participant,
+                stream(config.seed, config.subject, 3),
+            ),
             depth: SimDepthCamera::new(noise, camera, stream(config.seed, config.subject, 4)),
             images: None,
             detector: SimDetector::new(noise, camera, stream(config.seed, config.subject, 5)),
-            mocap: SimMocap::new(noise, stream(config.seed, config.subject, 6)),
+            mocap: SimMocap::new(noise.gaze, stream(config.seed, config.subject, 6)),
             hand,
             held_offset: Vector3::zeros(),
             slip_at_s: None,
+            tilt: None,
             noise,
             config: *config,
             rng: stream(config.seed, config.subject, 7),
@@ -348,15 +424,8 @@ impl World {
         gaze: &Point3<Base>,
         out: &mut dyn FnMut(Line),
     ) -> Result<(), WorldError> {
-        self.step += 1;
-        let t = self.now_s();
         let first_event = self.events.len();
-        for dt in [STEP_S / 2.0, 0.0] {
-            let pose = self.mocap.sample(t - dt, &self.head);
-            // A refused pose is simply not used; the head track says why on lookup.
-            let _ = self.session.on_head_pose(pose);
-        }
-        let camera = self.head.camera_to_base(t);
+        let (t, camera) = self.advance();
         if self
             .step
             .is_multiple_of((eye::RATE_HZ / super::detector::RATE_HZ) as u64)
@@ -372,12 +441,7 @@ impl World {
             self.session
                 .on_depth_image(t, &image, images.camera.model());
         }
-        let sample = self.eye.sample(t, gaze, &camera);
-        let roi = self.depth.roi(
-            &self.scene,
-            &camera,
-            crate::session::scene_to_depth(&sample),
-        );
+        let (sample, roi) = self.sense(t, &camera, gaze);
         self.last_observation = Some(self.session.on_gaze(&sample, &roi, &mut self.events)?);
         self.last_input = Some((sample, roi));
         self.update_hand(t, out);
@@ -392,6 +456,54 @@ impl World {
             }
         }
         Ok(())
+    }
+
+    /// One 60 Hz step of the devices alone, for the accuracy experiment: the head poses go to
+    /// the session, the user fixates `gaze`, and the gaze sample comes back with the depth
+    /// around it when `with_depth` (the detector, the engine and the hand do not run).
+    pub fn look_step(
+        &mut self,
+        gaze: &Point3<Base>,
+        with_depth: bool,
+    ) -> Option<(GazeSample, DepthRoi)> {
+        let (t, camera) = self.advance();
+        if with_depth {
+            Some(self.sense(t, &camera, gaze))
+        } else {
+            self.eye.sample(t, gaze, &camera);
+            None
+        }
+    }
+
+    /// Moves the clock one step and gives the session the head poses of the step; the time
+    /// and the true camera pose now.
+    fn advance(&mut self) -> (f64, Isometry<Camera, Base>) {
+        self.step += 1;
+        let t = self.now_s();
+        for dt in [STEP_S / 2.0, 0.0] {
+            let pose = self.mocap.sample(t - dt, &self.head);
+            // A refused pose is simply not used; the head track says why on lookup.
+            let _ = self.session.on_head_pose(pose);
+        }
+        (t, self.head.camera_to_base(t))
+    }
+
+    /// The gaze sample at `t` of the user fixating `gaze`, and the depth around its pixel
+    /// from the depth image the budget's `depth_age_s` old.
+    fn sense(
+        &mut self,
+        t: f64,
+        camera: &Isometry<Camera, Base>,
+        gaze: &Point3<Base>,
+    ) -> (GazeSample, DepthRoi) {
+        let sample = self.eye.sample(t, gaze, camera);
+        let imaged = self.head.camera_to_base(t - self.noise.gaze.depth_age_s);
+        let roi = self.depth.roi(
+            &self.scene,
+            &imaged,
+            crate::session::scene_to_depth(&sample),
+        );
+        (sample, roi)
     }
 
     /// Steps while `until` is false, at most `max_s`; the gaze point is recomputed each step.
@@ -429,14 +541,23 @@ impl World {
         let arm: Vec<ArmCommand> = self.engine().arm().inner().commands()[self.arm_seen..].to_vec();
         self.arm_seen += arm.len();
         for command in arm {
-            if let ArmCommand::RotateTool { rotation, .. } = command
-                && rotation.angle_rad > 0.0
-                && self.scene.things.iter().any(|th| th.held)
-            {
+            let ArmCommand::RotateTool { rotation, .. } = command else {
+                continue;
+            };
+            if rotation.angle_rad <= 0.0 {
+                continue;
+            }
+            // A pour tilts about an axis and turns back about the opposite one; the hand's
+            // failure model acts once per pour, on the tilt.
+            let back = self
+                .tilt
+                .is_some_and(|axis| axis.dot(&rotation.axis) < -0.999);
+            self.tilt = (!back).then_some(rotation.axis);
+            if !back && self.scene.things.iter().any(|th| th.held) {
                 self.hand_log.pours.push(palm);
-                if chance(&mut self.rng, self.noise.pour_slip_rate) {
+                if chance(&mut self.rng, self.noise.hand.pour_slip_rate) {
                     self.slip_at_s = Some(t + 0.6);
-                } else if chance(&mut self.rng, self.noise.pour_turn_rate) {
+                } else if chance(&mut self.rng, self.noise.hand.pour_turn_rate) {
                     for thing in self.scene.things.iter_mut().filter(|th| th.held) {
                         thing.upright = false;
                     }
@@ -484,12 +605,22 @@ impl World {
         let Some((index, distance)) = nearest else {
             return;
         };
-        self.hand_log.closes.push(distance);
-        // Certain within 2 cm of the surface, impossible beyond 5 cm.
+        // Certain within 2 cm of the surface, impossible beyond 5 cm; then the hand's failure
+        // model.
         let reach = ((0.05 - distance) / 0.03).clamp(0.0, 1.0);
-        let p = reach * (1.0 - self.noise.grasp_failure_rate);
-        let success = p >= 1.0 || (p > 0.0 && self.rng.random_range(0.0..1.0) < p);
-        let text = if success {
+        let in_place = reach >= 1.0 || (reach > 0.0 && self.rng.random_range(0.0..1.0) < reach);
+        let grip = if !in_place {
+            Grip::TooFar
+        } else if chance(&mut self.rng, self.noise.hand.grasp_miss_rate) {
+            Grip::Failed
+        } else {
+            Grip::Held
+        };
+        self.hand_log.closes.push(Close {
+            distance_m: distance,
+            grip,
+        });
+        let text = if grip == Grip::Held {
             let thing = &mut self.scene.things[index];
             thing.held = true;
             self.held_offset = thing.solid.centre() - palm.coords;
@@ -556,25 +687,37 @@ impl World {
     }
 }
 
-/// The session of the simulated set-up (the simulated UR10, the rig, the observer and the
-/// classifier of [`World`]) on a glove and a recorder; a replay builds the same one.
+/// The session of the simulated set-up for `config` (the simulated UR10, the rig, the
+/// observer and the classifier of [`World`]) on a glove and a recorder; a replay builds the
+/// same one from the recording's set-up.
 pub fn session<G: Glove, R: Recorder>(
     verified: Verified,
+    config: &SimConfig,
     glove: G,
     recorder: R,
 ) -> Result<Session<SimArm, G, R>, WorldError> {
     let arm = SimArm::new(SimArmConfig::default());
-    Ok(setup().session(verified, arm, glove, recorder)?)
+    Ok(setup_for(config).session(verified, arm, glove, recorder)?)
 }
 
-/// The simulated set-up as a recording stores it: the rig, the observer, the classifier and
-/// the engine's configuration of [`World`], the UR10 twin at its initial joints, the
-/// simulated glove.
+/// The simulated set-up of a user not calibrated ([`setup_for`] without a TCP offset).
 pub fn setup() -> Setup {
+    setup_with(None)
+}
+
+/// The set-up of a world made with `config`, as its recording must store it.
+pub fn setup_for(config: &SimConfig) -> Setup {
+    setup_with(config.tcp_offset_m)
+}
+
+/// The simulated set-up as a recording stores it: the rig (corrected by the user's TCP offset
+/// calibration, if any), the observer, the classifier and the engine's configuration of
+/// [`World`], the UR10 twin at its initial joints, the simulated glove.
+fn setup_with(tcp_offset_m: Option<[f64; 3]>) -> Setup {
     Setup {
         version: crate::session::setup::VERSION,
         source: "sim".to_string(),
-        rig: (&gaze_rig()).into(),
+        rig: (&gaze_rig_for(tcp_offset_m)).into(),
         depth: DepthSetup {
             window_px: 5,
             min_m: 0.1,
@@ -591,11 +734,27 @@ pub fn setup() -> Setup {
 
 /// The simulated rig: the scene camera on the head, the world and the robot base.
 pub fn gaze_rig() -> GazeRig {
+    gaze_rig_for(None)
+}
+
+/// The simulated rig for a user with the calibrated TCP offset `tcp_offset_m` (gaze point on
+/// the hand − TCP). Its difference from the attachment's palm offset [`PALM_OFFSET_M`] is the
+/// user's constant 3D gaze error where they calibrated; it is taken off every gaze point (a
+/// translation of world → base). A reach then lands where it would with the offset applied
+/// to the TCP (the paper's way), and the pour still turns about the cup's real tip, which
+/// the engine finds from the palm offset.
+pub fn gaze_rig_for(tcp_offset_m: Option<[f64; 3]>) -> GazeRig {
+    let correction = tcp_offset_m.map_or(Vector3::zeros(), |o| {
+        Vector3::from(PALM_OFFSET_M) - Vector3::from(o)
+    });
     GazeRig {
         camera: rig::camera(),
         method: Method::Pinhole,
         camera_to_head: rig::camera_to_head(),
-        world_to_base: rig::base_to_world().inverse(),
+        world_to_base: crate::perception::frames::Isometry::from_parts(
+            correction,
+            nalgebra::UnitQuaternion::identity(),
+        ) * rig::base_to_world().inverse(),
     }
 }
 

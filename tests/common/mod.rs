@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod assist;
+pub mod doc;
 pub mod peers;
 pub mod recording;
 pub mod refusal;

@@ -101,3 +101,8 @@ pub fn run_json(modules: &[&str], script: &str, request: &serde_json::Value) -> 
     assert!(out.status.success(), "the peer {script} failed");
     serde_json::from_slice(&out.stdout).expect("the peer answers JSON")
 }
+
+/// `tests/peers/gaze3d_scipy.py` (scipy.stats and numpy) on `request`: its answer.
+pub fn scipy_stats(request: &serde_json::Value) -> serde_json::Value {
+    run_json(&["scipy", "numpy"], "gaze3d_scipy.py", request)
+}

@@ -92,11 +92,7 @@ pub fn recorded_world_storing(
     let (machine, objects) = (verified.machine(), &verified.catalog().objects);
     let recorder = create_file(&path, machine, objects, &setup(), &provenance).unwrap();
     let shared = std::rc::Rc::new(std::cell::RefCell::new(recorder));
-    let config = SimConfig {
-        seed: 3,
-        subject: 0,
-        noise,
-    };
+    let config = SimConfig::new(3, 0, noise);
     let world = World::with_recorder(
         verified,
         &["cup", "bowl"],

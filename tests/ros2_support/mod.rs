@@ -34,11 +34,7 @@ pub struct Recorded {
 /// A noise-free pick and place in the simulated world, each step's inputs recorded.
 pub fn record_pick_and_place() -> Recorded {
     let verified = load_assist(root()).unwrap();
-    let config = SimConfig {
-        seed: 3,
-        subject: 0,
-        noise: Noise::off(),
-    };
+    let config = SimConfig::new(3, 0, Noise::off());
     let mut world = World::new(verified, &["cup", "bowl"], &config).unwrap();
     let camera = rig::camera();
     let mut steps = Vec::new();
