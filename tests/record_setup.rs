@@ -403,9 +403,18 @@ fn pours(commands: &[gg::ActionCommand], after_s: f64) -> usize {
         .count()
 }
 
-/// The demo as a file made before set-ups were stored: the same records, no `setup.yaml`.
-fn demo_without_setup() -> Vec<u8> {
-    let bytes = std::fs::read(demo()).unwrap();
+/// A file made before set-ups were stored (and before the users' TCP offset calibration): an
+/// uncalibrated user's pick and place in the simulator, recorded, without its `setup.yaml`;
+/// and the path of the file as recorded.
+fn recording_without_setup() -> (Vec<u8>, PathBuf) {
+    let (mut world, shared, path) =
+        common::recording::recorded_world("no-setup", gazegrammar::sim::Noise::default());
+    world
+        .run_task(gazegrammar::sim::Task::PickPlace, &mut |_| {})
+        .unwrap();
+    drop(world);
+    shared.borrow_mut().finish().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
     let mut out = std::io::Cursor::new(Vec::new());
     let mut writer = mcap::WriteOptions::new()
         .profile("ros2")
@@ -431,20 +440,21 @@ fn demo_without_setup() -> Vec<u8> {
     }
     writer.finish().unwrap();
     drop(writer);
-    out.into_inner()
+    (out.into_inner(), path)
 }
 
 #[test]
 fn a_recording_without_a_set_up_replays_with_the_simulators_and_says_so() {
-    let bytes = demo_without_setup();
+    let (bytes, path) = recording_without_setup();
     let summary = info(bytes.as_slice());
     assert_eq!((summary.setup, summary.setup_error), (None, None));
     let report = replay(bytes.as_slice(), None).unwrap();
     assert!(report.divergence.is_none(), "{:?}", report.divergence);
     assert!(report.damage.is_none(), "{:?}", report.damage);
     assert_eq!(report.setup, "the simulator's (the recording stores none)");
-    let recorded = info(BufReader::new(File::open(demo()).unwrap()));
+    let recorded = info(BufReader::new(File::open(path).unwrap()));
     assert_eq!(report.matched, recorded.channels["/engine/event"].messages);
+    assert!(report.commands > 0, "{report:?}");
 }
 
 /// A file with the demo's grammar, objects and actions, `setup` as its `setup.yaml`, and one

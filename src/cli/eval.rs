@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Args, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use gazegrammar::eval::svg::Chart;
 use gazegrammar::eval::{budget, fit, gaze, tasks};
 use gazegrammar::machine::Verified;
 use gazegrammar::session::Recorder;
@@ -135,7 +136,7 @@ pub fn run(args: &EvalArgs) -> ExitCode {
             subjects,
             targets,
             method,
-            budget: true,
+            budget,
         } => {
             let experiment = gaze::GazeExperiment {
                 subjects,
@@ -144,53 +145,15 @@ pub fn run(args: &EvalArgs) -> ExitCode {
                 noise,
                 ..Default::default()
             };
-            let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-            let report = match budget::run(&experiment, &verified, threads) {
-                Ok(r) => r,
-                Err(e) => return fail(&e),
+            let out = if budget {
+                gaze_budget(&experiment, &verified, method, args.format)
+            } else {
+                gaze_accuracy(&experiment, &verified, method, args.format)
             };
-            if method != MethodChoice::Both {
-                eprintln!("note: --budget reports both methods");
+            match out {
+                Ok(out) => out,
+                Err(status) => return status,
             }
-            let text = match args.format {
-                Format::Table => budget::table(&report),
-                Format::Json => json(&report),
-                Format::Csv => budget::csv(&report),
-            };
-            (text, budget::chart(&report))
-        }
-        Experiment::Gaze {
-            subjects,
-            targets,
-            method,
-            budget: false,
-        } => {
-            let experiment = gaze::GazeExperiment {
-                subjects,
-                targets,
-                seed: args.seed,
-                noise,
-                ..Default::default()
-            };
-            let bar = Progress::new("targets");
-            let mut report = match gaze::run(&experiment, &verified, &mut |d, n| bar.set(d, n)) {
-                Ok(r) => r,
-                Err(e) => return fail(&e),
-            };
-            let keep = match method {
-                MethodChoice::Both => None,
-                MethodChoice::Pinhole => Some("pinhole"),
-                MethodChoice::PaperFov => Some("paper-fov"),
-            };
-            report
-                .methods
-                .retain(|m| keep.is_none_or(|k| m.method == k));
-            let text = match args.format {
-                Format::Table => gaze::table(&report),
-                Format::Json => json(&report),
-                Format::Csv => gaze::csv(&report),
-            };
-            (text, gaze::chart(&report))
         }
         Experiment::Fit {
             ref seeds,
@@ -355,6 +318,53 @@ impl tasks::TrialRecorders for TrialFiles<'_> {
             None => Ok(()),
         }
     }
+}
+
+/// `eval gaze`: the accuracy experiment, for `method`.
+fn gaze_accuracy(
+    experiment: &gaze::GazeExperiment,
+    verified: &Verified,
+    method: MethodChoice,
+    format: Format,
+) -> Result<(String, Chart), ExitCode> {
+    let bar = Progress::new("targets");
+    let mut report =
+        gaze::run(experiment, verified, &mut |d, n| bar.set(d, n)).map_err(|e| fail(&e))?;
+    let keep = match method {
+        MethodChoice::Both => None,
+        MethodChoice::Pinhole => Some("pinhole"),
+        MethodChoice::PaperFov => Some("paper-fov"),
+    };
+    report
+        .methods
+        .retain(|m| keep.is_none_or(|k| m.method == k));
+    let text = match format {
+        Format::Table => gaze::table(&report),
+        Format::Json => json(&report),
+        Format::Csv => gaze::csv(&report),
+    };
+    Ok((text, gaze::chart(&report)))
+}
+
+/// `eval gaze --budget`: the experiment with each source alone and removed, both methods, on
+/// every core.
+fn gaze_budget(
+    experiment: &gaze::GazeExperiment,
+    verified: &Verified,
+    method: MethodChoice,
+    format: Format,
+) -> Result<(String, Chart), ExitCode> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let report = budget::run(experiment, verified, threads).map_err(|e| fail(&e))?;
+    if method != MethodChoice::Both {
+        eprintln!("note: --budget reports both methods");
+    }
+    let text = match format {
+        Format::Table => budget::table(&report),
+        Format::Json => json(&report),
+        Format::Csv => budget::csv(&report),
+    };
+    Ok((text, budget::chart(&report)))
 }
 
 fn fail(e: &dyn std::fmt::Display) -> ExitCode {

@@ -83,85 +83,36 @@ pub struct Candidate {
     pub head_share: f64,
 }
 
+/// An [`Unknown`] named `name`, searched over `range`, at `field` of the [`Candidate`].
+macro_rules! unknown {
+    ($name:literal, $min:literal..$max:literal, $($field:tt)+) => {
+        Unknown {
+            name: $name,
+            min: $min,
+            max: $max,
+            get: |c| c.$($field)+,
+            set: |c, v| c.$($field)+ = v,
+        }
+    };
+}
+
 /// The unknowns, with the ranges a lab could plausibly have left them in.
 pub const UNKNOWNS: [Unknown; 11] = [
-    Unknown {
-        name: "pivot_offset_m.x",
-        min: -0.08,
-        max: 0.08,
-        get: |c| c.budget.pivot_offset_m[0],
-        set: |c, v| c.budget.pivot_offset_m[0] = v,
-    },
-    Unknown {
-        name: "pivot_offset_m.y",
-        min: -0.08,
-        max: 0.08,
-        get: |c| c.budget.pivot_offset_m[1],
-        set: |c, v| c.budget.pivot_offset_m[1] = v,
-    },
-    Unknown {
-        name: "pivot_offset_m.z",
-        min: -0.08,
-        max: 0.08,
-        get: |c| c.budget.pivot_offset_m[2],
-        set: |c, v| c.budget.pivot_offset_m[2] = v,
-    },
-    Unknown {
-        name: "pivot_rotation_rad.x",
-        min: -0.05,
-        max: 0.05,
-        get: |c| c.budget.pivot_rotation_rad[0],
-        set: |c, v| c.budget.pivot_rotation_rad[0] = v,
-    },
-    Unknown {
-        name: "kabsch_marker_m.x",
-        min: -0.08,
-        max: 0.08,
-        get: |c| c.budget.kabsch_marker_m[0],
-        set: |c, v| c.budget.kabsch_marker_m[0] = v,
-    },
-    Unknown {
-        name: "kabsch_marker_m.y",
-        min: -0.08,
-        max: 0.08,
-        get: |c| c.budget.kabsch_marker_m[1],
-        set: |c, v| c.budget.kabsch_marker_m[1] = v,
-    },
-    Unknown {
-        name: "kabsch_marker_m.z",
-        min: -0.08,
-        max: 0.08,
-        get: |c| c.budget.kabsch_marker_m[2],
-        set: |c, v| c.budget.kabsch_marker_m[2] = v,
-    },
-    Unknown {
-        name: "eye_upward_gain",
-        min: 0.0,
-        max: 0.6,
-        get: |c| c.budget.eye_upward_gain,
-        set: |c, v| c.budget.eye_upward_gain = v,
-    },
-    Unknown {
-        name: "click_px",
-        min: 0.0,
-        max: 15.0,
-        get: |c| c.budget.click_px,
-        set: |c, v| c.budget.click_px = v,
-    },
-    Unknown {
-        name: "gaze_origin_m.y",
-        min: 0.0,
-        max: 0.05,
-        get: |c| c.budget.gaze_origin_m[1],
-        set: |c, v| c.budget.gaze_origin_m[1] = v,
-    },
-    Unknown {
-        name: "head_share",
-        min: 0.5,
-        max: 1.0,
-        get: |c| c.head_share,
-        set: |c, v| c.head_share = v,
-    },
+    unknown!("pivot_offset_m.x", -0.08..0.08, budget.pivot_offset_m[0]),
+    unknown!("pivot_offset_m.y", -0.08..0.08, budget.pivot_offset_m[1]),
+    unknown!("pivot_offset_m.z", -0.08..0.08, budget.pivot_offset_m[2]),
+    unknown!(
+        "pivot_rotation_rad.x",
+        -0.05..0.05,
+        budget.pivot_rotation_rad[0]
+    ),
+    unknown!("kabsch_marker_m.x", -0.08..0.08, budget.kabsch_marker_m[0]),
+    unknown!("kabsch_marker_m.y", -0.08..0.08, budget.kabsch_marker_m[1]),
+    unknown!("kabsch_marker_m.z", -0.08..0.08, budget.kabsch_marker_m[2]),
+    unknown!("eye_upward_gain", 0.0..0.6, budget.eye_upward_gain),
+    unknown!("click_px", 0.0..15.0, budget.click_px),
+    unknown!("gaze_origin_m.y", 0.0..0.05, budget.gaze_origin_m[1]),
+    unknown!("head_share", 0.5..1.0, head_share),
 ];
 
 /// Where the search starts: the published terms, and a first guess at the unknowns from the
