@@ -69,13 +69,13 @@ fn the_sources_alone_add_up_in_quadrature_to_the_total() {
     let report = budget::run(&GazeExperiment::default(), &verified, 2).unwrap();
     let table = budget::table(&report);
     let quadrature = report.quadrature_m();
-    for k in 0..2 {
-        let total = report.total_m[k].unwrap();
+    for ((method, quadrature), total) in budget::METHODS.iter().zip(quadrature).zip(report.total_m)
+    {
+        let total = total.unwrap();
         assert!(
-            (quadrature[k] / total - 1.0).abs() < 0.15,
-            "{}: in quadrature {:.1} mm, total {:.1} mm\n{table}",
-            budget::METHODS[k],
-            quadrature[k] * 1000.0,
+            (quadrature / total - 1.0).abs() < 0.15,
+            "{method}: in quadrature {:.1} mm, total {:.1} mm\n{table}",
+            quadrature * 1000.0,
             total * 1000.0
         );
     }
