@@ -3,9 +3,12 @@
 
 mod ur_support;
 
+use std::io::Write;
+use std::net::TcpStream;
 use std::time::{Duration, Instant};
 
 use gazegrammar::drivers::ur::arm::UrArm;
+use gazegrammar::drivers::ur::urscript::{Command, Program, ProgramName, ScriptPose};
 use gazegrammar::engine::{
     AngularLimits, Arm, ArmError, ArmFault, ArmStatus, Motion, Pose, ToolRotation, Unreachable,
 };
@@ -142,6 +145,8 @@ fn a_dropped_connection_faults_then_the_driver_reconnects() {
         s != ArmStatus::Moving
     });
     assert_eq!(status, ArmStatus::Fault(ArmFault::ConnectionLost));
+    // Stopped, not left to run to its end.
+    assert_stopped_short(&sim, &target, "after the drop");
     poll_until(&mut arm, start, Duration::from_secs(2), |_| false);
     assert!(arm.is_connected(), "reconnected: {:?}", arm.last_error());
     assert_eq!(
@@ -192,6 +197,91 @@ fn unreachable_and_non_finite_targets_never_move() {
     poll_until(&mut arm, start, Duration::from_millis(100), |_| false);
     assert!(!sim.with_controller(|c| c.is_moving()));
     assert_eq!(sim.with_controller(|c| c.output_int(24)), Some(0));
+}
+
+#[test]
+fn the_controller_stops_the_arm_when_the_heartbeat_stops() {
+    let (sim, start, mut arm, target) = moving(-0.3, 0.0, 0.0, Duration::from_millis(150));
+    assert!(sim.with_controller(|c| c.is_moving()));
+    // The driver freezes: no poll, no heartbeat, links open. The program on the controller
+    // stops the arm itself, well short of the 0.3 m move's end; how soon is
+    // measured by `benches/ur_faults.rs`, not asserted.
+    let rest = until_at_rest(&sim, Duration::from_secs(2)).expect("the arm stopped");
+    assert!(distance_to(&sim, &target) > 0.05);
+    eprintln!("at rest {rest:?} after the driver froze");
+    // The program writes minus its id once the arm is still.
+    std::thread::sleep(Duration::from_millis(20));
+    assert_eq!(sim.with_controller(|c| c.output_int(24)), Some(-1));
+    // Back from the freeze, the driver reads why.
+    let status = poll_until(&mut arm, start, Duration::from_secs(1), |s| {
+        s != ArmStatus::Moving
+    });
+    assert_eq!(status, ArmStatus::Fault(ArmFault::Watchdog));
+    arm.clear_fault(now(start)).unwrap();
+    let next = offset(&arm.pose(), 0.0, 0.05, 0.0);
+    assert_moves_to(&mut arm, start, &next);
+}
+
+/// The mutation check of the test above: the same move in a program without the watchdog
+/// runs to its end while no heartbeat comes, so that test's "stopped short" can fail.
+#[test]
+fn without_the_programs_watchdog_a_frozen_drivers_move_runs_to_its_end() {
+    let sim = ursim(0.2);
+    let start = Instant::now();
+    let arm = UrArm::connect(driver_config(&sim), now(start)).unwrap();
+    let target = offset(&arm.pose(), -0.3, 0.0, 0.0);
+    let tcp = target.to_nalgebra();
+    let (t, r) = (tcp.translation.vector, tcp.rotation.scaled_axis());
+    let pose = ScriptPose::new([t.x, t.y, t.z, r.x, r.y, r.z]).unwrap();
+    let program = Program::plain(
+        ProgramName::new("unwatched").unwrap(),
+        vec![Command::move_l(pose, LIMITS.acceleration_m_s2, LIMITS.speed_m_s).unwrap()],
+    );
+    let mut script = TcpStream::connect(sim.addrs().secondary).unwrap();
+    script.write_all(program.to_script().as_bytes()).unwrap();
+    std::thread::sleep(Duration::from_millis(150));
+    assert!(sim.with_controller(|c| c.is_moving()));
+    // As frozen as the driver above: no poll, no heartbeat.
+    until_at_rest(&sim, Duration::from_secs(3)).expect("the move ended");
+    assert!(distance_to(&sim, &target) < 1e-3, "ran to its end");
+}
+
+#[test]
+fn a_lost_script_link_or_dashboard_stops_the_arm_by_the_other_path() {
+    for fault in [
+        Fault::DropScriptLinks,
+        Fault::DropDashboard,
+        Fault::GarbageRtde,
+    ] {
+        let (sim, start, mut arm, target) = moving(-0.3, 0.0, 0.0, Duration::from_millis(150));
+        sim.inject(fault);
+        let status = poll_until(&mut arm, start, Duration::from_secs(2), |s| {
+            s != ArmStatus::Moving
+        });
+        assert_eq!(
+            status,
+            ArmStatus::Fault(ArmFault::ConnectionLost),
+            "{fault:?}"
+        );
+        assert_stopped_short(&sim, &target, &format!("{fault:?}"));
+    }
+}
+
+#[test]
+fn a_stop_after_the_script_link_is_gone_goes_by_the_dashboard() {
+    let (sim, start, mut arm, target) = moving(-0.3, 0.0, 0.0, Duration::from_millis(150));
+    sim.inject(Fault::DropScriptLinks);
+    std::thread::sleep(Duration::from_millis(50));
+    // No poll has seen the loss: the stop itself finds the script link closed.
+    arm.stop(now(start)).unwrap();
+    assert!(!arm.is_connected(), "the broken link was dropped");
+    // The dashboard's `stop` ended the program at once (the heartbeat is 50 ms old: the
+    // controller's own watchdog has not fired).
+    assert_eq!(
+        sim.with_controller(|c| c.runtime_state()),
+        gazegrammar::drivers::ur::modes::RuntimeState::Stopping
+    );
+    assert_stopped_short(&sim, &target, "after the stop");
 }
 
 /// The UR10 driver's reachability is the kinematic twin's from the given start pose: a start

@@ -207,7 +207,7 @@ pub fn run(args: &EvalArgs) -> ExitCode {
                 None => tasks::run(&experiment, &verified, progress),
                 Some(dir) => {
                     if let Err(e) = std::fs::create_dir_all(dir) {
-                        eprintln!("error: {}: {e}", dir.display());
+                        eoutln!("error: {}: {e}", dir.display());
                         return ExitCode::from(2);
                     }
                     let mut trials = TrialFiles {
@@ -232,14 +232,14 @@ pub fn run(args: &EvalArgs) -> ExitCode {
             (text, report.chart())
         }
     };
-    print!("{text}");
+    out!("{text}");
     if let Some(path) = &args.svg {
         let written = svg
             .to_svg()
             .map_err(|e| e.to_string())
             .and_then(|svg| std::fs::write(path, svg).map_err(|e| e.to_string()));
         if let Err(e) = written {
-            eprintln!("error: {}: {e}", path.display());
+            eoutln!("error: {}: {e}", path.display());
             return ExitCode::from(2);
         }
     }
@@ -305,9 +305,14 @@ impl tasks::TrialRecorders for TrialFiles<'_> {
             ("noise", (self.experiment.noise != Noise::off()).to_string()),
         ];
         let path = self.dir.join(name);
-        let shared =
-            super::record::create(&path, self.files, &settings, self.verified, &trial.config)
-                .map_err(|e| format!("{}: {e}", path.display()))?;
+        let shared = super::record::create(
+            &path,
+            self.files,
+            &settings,
+            self.verified,
+            &gazegrammar::sim::world::setup_for(&trial.config),
+        )
+        .map_err(|e| format!("{}: {e}", path.display()))?;
         self.open = Some(shared.clone());
         Ok(Box::new(shared))
     }
@@ -357,7 +362,7 @@ fn gaze_budget(
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let report = budget::run(experiment, verified, threads).map_err(|e| fail(&e))?;
     if method != MethodChoice::Both {
-        eprintln!("note: --budget reports both methods");
+        eoutln!("note: --budget reports both methods");
     }
     let text = match format {
         Format::Table => budget::table(&report),
@@ -368,6 +373,6 @@ fn gaze_budget(
 }
 
 fn fail(e: &dyn std::fmt::Display) -> ExitCode {
-    eprintln!("error: {e}");
+    eoutln!("error: {e}");
     ExitCode::from(1)
 }

@@ -7,8 +7,8 @@ use thiserror::Error;
 use super::kinematics::Joints;
 use super::motion::Motion;
 use super::pose::Pose;
-use super::safety::SafetyViolation;
 use super::twin::ArmModel;
+use super::violation::SafetyViolation;
 
 /// Speed and acceleration limits of a straight-line tool move.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -74,6 +74,9 @@ pub enum ArmFault {
     Singularity,
     /// The connection to the controller was lost.
     ConnectionLost,
+    /// The program on the controller stopped the arm itself: the driver's heartbeat stopped
+    /// (the driver, its computer or the network froze or died).
+    Watchdog,
     /// Any other controller fault.
     Controller,
 }
@@ -109,10 +112,10 @@ pub enum ArmError {
     #[error("refused by the safety layer: {0}")]
     Refused(#[from] SafetyViolation),
     /// The target or the path to it cannot be reached.
-    #[error("unreachable: {0:?}")]
+    #[error("unreachable: {0}")]
     Unreachable(Unreachable),
     /// The arm is faulted and refuses motion until the fault is cleared.
-    #[error("arm is faulted: {0:?}")]
+    #[error("arm is faulted: {0}")]
     Faulted(ArmFault),
     /// A motion is running; stop it first.
     #[error("arm is busy with a motion")]
@@ -127,6 +130,15 @@ pub enum ArmError {
 
 /// An arm that moves the tool (the TCP) of the user's wrist. Commands start a motion and return
 /// at once; `poll` advances the driver to the given time and reports the status.
+///
+/// The engine's completion rule: a move or a turn is done when `poll` has reported
+/// [`ArmStatus::Steady`] with [`Arm::pose`] within
+/// [`EngineConfig::position_tolerance_m`](super::EngineConfig::position_tolerance_m) and
+/// [`angle_tolerance_rad`](super::EngineConfig::angle_tolerance_rad) of the step's target; a
+/// step not done within its nominal duration plus
+/// [`step_timeout_margin_s`](super::EngineConfig::step_timeout_margin_s) fails and the arm is
+/// stopped. Every command the engine gives has passed the safety layer and
+/// [`Arm::check_reachable`]. `examples/embed.rs` implements one.
 pub trait Arm {
     /// Starts a straight-line move of the TCP to `target` (base frame) within `limits`.
     fn move_linear(

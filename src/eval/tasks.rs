@@ -381,21 +381,37 @@ impl TaskReport {
     /// One CSV row per task, participant and action: successes, attempts, and the trials
     /// that failed there, assumed and simulated.
     pub fn csv(&self) -> String {
-        let failures = self.failure_counts();
-        let mut out = String::from(
-            "task,participant,action,successes,attempts,failures_assumed,failures_simulated\n",
-        );
-        for ((code, subject), row) in self.counts() {
-            for (action, (ok, n)) in row {
-                let (a, s) = failures
-                    .get(&(code, subject))
-                    .and_then(|f| f.get(&action))
-                    .copied()
-                    .unwrap_or((0, 0));
-                out += &format!("{code},P{subject},{},{ok},{n},{a},{s}\n", action.name());
-            }
-        }
-        out
+        let mut failures = self.failure_counts();
+        let rows = self
+            .counts()
+            .into_iter()
+            .flat_map(|((code, subject), row)| {
+                let failures = failures.remove(&(code, subject)).unwrap_or_default();
+                row.into_iter().map(move |(action, (ok, n))| {
+                    let (assumed, simulated) = failures.get(&action).copied().unwrap_or((0, 0));
+                    vec![
+                        code.to_string(),
+                        format!("P{subject}"),
+                        action.name().to_string(),
+                        ok.to_string(),
+                        n.to_string(),
+                        assumed.to_string(),
+                        simulated.to_string(),
+                    ]
+                })
+            });
+        super::csv_table(
+            &[
+                "task",
+                "participant",
+                "action",
+                "successes",
+                "attempts",
+                "failures_assumed",
+                "failures_simulated",
+            ],
+            rows,
+        )
     }
 
     /// Success per action per task over all participants, for the chart.

@@ -5,6 +5,8 @@
 //! YAML writes every `f64` so that it reads back to the same bits, and rotations are used as
 //! written (checked to be unit quaternions, not normalised again).
 
+use std::path::{Path, PathBuf};
+
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -12,7 +14,9 @@ use thiserror::Error;
 use super::safety_setup::{BodySetup, MarginsSetup, PlaneSetup, RotationSetup};
 use super::{Recorder, Session};
 use crate::drivers::sim::{SimArm, SimArmConfig};
-use crate::engine::{Aabb, Arm, Engine, EngineConfig, Glove, KeepOut, Pose, SafetyLimits};
+use crate::engine::{
+    Aabb, Arm, Engine, EngineConfig, Glove, GloveStop, KeepOut, Pose, SafetyLimits,
+};
 use crate::machine::Verified;
 use crate::perception::camera::{CameraModel, Distortion, Intrinsics, Method};
 use crate::perception::depth::DepthWindow;
@@ -29,9 +33,33 @@ pub const VERSION: u32 = 1;
 /// Why a set-up cannot be read or used.
 #[derive(Debug, Error)]
 pub enum SetupError {
-    /// The text is not YAML or does not fit the schema.
-    #[error("{0}")]
-    Yaml(String),
+    /// The text is not YAML or does not fit the schema (the message ends with the line and
+    /// column, when the YAML parser knows them).
+    #[error("{message}")]
+    Yaml {
+        /// What is wrong, and where.
+        message: String,
+        /// The line, from 1.
+        line: Option<usize>,
+        /// The column, from 1.
+        column: Option<usize>,
+    },
+    /// The file cannot be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A set-up file that does not read (its path with what is wrong).
+    #[error("{}: {error}", path.display())]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        error: Box<SetupError>,
+    },
     /// Another version of the document.
     #[error("version {found} is not supported (this build reads version {VERSION})")]
     Version {
@@ -155,6 +183,10 @@ pub struct HeadPoseSetup {
     pub unit_tolerance: f64,
     /// Poses kept.
     pub capacity: usize,
+    /// A running plan stops when a tick finds no head pose within this many seconds of it
+    /// (the arm does not move around a head whose place is unknown); none: plans go on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop_plans_after_s: Option<f64>,
 }
 
 /// An axis-aligned box in the base frame.
@@ -209,6 +241,9 @@ pub struct EngineSetup {
     pub position_tolerance_m: f64,
     /// Angle tolerance of a finished rotation, radians.
     pub angle_tolerance_rad: f64,
+    /// What the glove does when the engine stops: `hold` (the default) or `open`.
+    #[serde(default, skip_serializing_if = "GloveStop::is_hold")]
+    pub glove_on_stop: GloveStop,
     /// The margins kept beyond every limit.
     #[serde(default)]
     pub margins: MarginsSetup,
@@ -265,10 +300,22 @@ impl Setup {
         serde_yaml::to_string(self).unwrap_or_default()
     }
 
+    /// Reads and checks a set-up file (such as the shipped `config/setup.yaml`); an error
+    /// names the file, and the line and column where the YAML is wrong.
+    pub fn read(path: &Path) -> Result<Self, SetupError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SetupError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Setup::from_yaml(&text).map_err(|error| SetupError::File {
+            path: path.to_path_buf(),
+            error: Box::new(error),
+        })
+    }
+
     /// Reads and checks a document: its version first, then the schema and every value.
     pub fn from_yaml(text: &str) -> Result<Self, SetupError> {
-        let value: serde_yaml::Value =
-            serde_yaml::from_str(text).map_err(|e| SetupError::Yaml(e.to_string()))?;
+        let value: serde_yaml::Value = serde_yaml::from_str(text).map_err(yaml_error)?;
         let found = value
             .get("version")
             .and_then(serde_yaml::Value::as_u64)
@@ -276,11 +323,19 @@ impl Setup {
         if found != u64::from(VERSION) {
             return Err(SetupError::Version { found });
         }
-        let setup: Setup =
-            serde_yaml::from_value(value).map_err(|e| SetupError::Yaml(e.to_string()))?;
+        // From the text again, not the value, so that a schema error keeps its line and column.
+        let setup: Setup = serde_yaml::from_str(text).map_err(yaml_error)?;
         setup.rig.gaze_rig()?;
         setup.depth.window()?;
         setup.arm.initial_tool()?;
+        if let Some(s) = setup.head_pose.stop_plans_after_s
+            && !(s.is_finite() && s > 0.0)
+        {
+            return Err(invalid(
+                "head_pose.stop_plans_after_s",
+                "must be finite and positive",
+            ));
+        }
         setup
             .observer
             .validate()
@@ -301,7 +356,7 @@ impl Setup {
         let labels =
             LabelMap::from_objects(&engine.catalog().objects).map_err(|e| invalid("objects", e))?;
         let observer = Observer::new(&self.observer, labels).map_err(|e| invalid("observer", e))?;
-        Ok(Session::new(
+        let session = Session::new(
             observer,
             self.rig.gaze_rig()?,
             HeadTrack::new(self.head_pose.limits()),
@@ -309,7 +364,20 @@ impl Setup {
             GraspClassifier::new(self.grasp_calibration),
             engine,
             recorder,
-        ))
+        );
+        Ok(match self.head_pose.stop_plans_after_s {
+            Some(max_age_s) => session.stop_plans_without_head_pose(max_age_s),
+            None => session,
+        })
+    }
+}
+
+fn yaml_error(e: serde_yaml::Error) -> SetupError {
+    let location = e.location();
+    SetupError::Yaml {
+        message: e.to_string(),
+        line: location.as_ref().map(serde_yaml::Location::line),
+        column: location.as_ref().map(serde_yaml::Location::column),
     }
 }
 
@@ -457,6 +525,7 @@ impl From<&PoseLimits> for HeadPoseSetup {
             max_gap_s: l.max_gap_s,
             unit_tolerance: l.unit_tolerance,
             capacity: l.capacity,
+            stop_plans_after_s: None,
         }
     }
 }
@@ -515,6 +584,7 @@ impl From<&EngineConfig> for EngineSetup {
             step_timeout_margin_s: c.step_timeout_margin_s,
             position_tolerance_m: c.position_tolerance_m,
             angle_tolerance_rad: c.angle_tolerance_rad,
+            glove_on_stop: c.glove_on_stop,
             margins: (&s.margins).into(),
             rotation: RotationSetup::of(&s.rotation, s.holding.as_ref()),
             body: s.body.as_ref().map(BodySetup::from),
@@ -552,6 +622,7 @@ impl EngineSetup {
             step_timeout_margin_s: self.step_timeout_margin_s,
             position_tolerance_m: self.position_tolerance_m,
             angle_tolerance_rad: self.angle_tolerance_rad,
+            glove_on_stop: self.glove_on_stop,
         }
     }
 }
@@ -582,7 +653,7 @@ impl std::fmt::Display for Setup {
         writeln!(f, "source {}, version {}", self.source, self.version)?;
         writeln!(
             f,
-            "camera {}×{} fx {:.1} fy {:.1}, distortion {}, method {:?}",
+            "camera {}×{} fx {:.1} fy {:.1}, distortion {}, method {}",
             c.width,
             c.height,
             c.fx,
@@ -596,13 +667,45 @@ impl std::fmt::Display for Setup {
         )?;
         writeln!(
             f,
-            "arm {}, glove {}; workspace {:?}..{:?} m, {} keep-outs, ≤ {} m/s",
-            format!("{:?}", self.arm.kind).to_lowercase(),
-            format!("{:?}", self.glove).to_lowercase(),
-            w.min_m,
-            w.max_m,
+            "arm {}, glove {}; workspace {}..{} m, {} keep-outs, ≤ {} m/s",
+            self.arm.kind.name(),
+            self.glove.name(),
+            Triple(w.min_m),
+            Triple(w.max_m),
             e.keep_outs.len(),
             e.max_speed_m_s
         )
+    }
+}
+
+/// Three numbers as `[x, y, z]`.
+struct Triple([f64; 3]);
+
+impl std::fmt::Display for Triple {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let [x, y, z] = self.0;
+        write!(f, "[{x}, {y}, {z}]")
+    }
+}
+
+impl ArmKind {
+    /// As written in the document: `sim`, `ur10` or `topics`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ArmKind::Sim => "sim",
+            ArmKind::Ur10 => "ur10",
+            ArmKind::Topics => "topics",
+        }
+    }
+}
+
+impl GloveKind {
+    /// As written in the document: `sim`, `topics` or `wire`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            GloveKind::Sim => "sim",
+            GloveKind::Topics => "topics",
+            GloveKind::Wire => "wire",
+        }
     }
 }

@@ -43,11 +43,11 @@ pub fn tcp_offset(verified: &Verified, config: &SimConfig) -> Result<TcpOffset, 
     world.aim_head(&spot, rig::camera().intrinsics().ppx);
     let steps = |s: f64| (s * super::eye::RATE_HZ).round() as usize;
     for _ in 0..steps(SETTLE_S) {
-        world.look_step(&spot, false);
+        world.look_step(&spot, false)?;
     }
     let mut samples = Vec::new();
     for _ in 0..steps(RECORD_S) {
-        let Some((sample, roi)) = world.look_step(&spot, true) else {
+        let Some((sample, roi)) = world.look_step(&spot, true)? else {
             continue;
         };
         if let Ok(gaze) = world.session.gaze_point(&sample, &roi) {

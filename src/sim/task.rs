@@ -11,7 +11,7 @@ use super::rig::{self, EYE_M};
 use super::scene::{self, Scene, Solid};
 use super::sight;
 use super::world::{Grip, World, WorldError, surface_distance};
-use crate::engine::{EventKind, IgnoreReason};
+use crate::engine::{Arm, EventKind, IgnoreReason};
 use crate::perception::frames::{Base, Point3};
 
 /// The paper's two tasks.
@@ -190,6 +190,17 @@ pub enum Part {
     Right(f64),
 }
 
+impl Part {
+    /// `left`, `middle` or `right`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Part::Left => "left",
+            Part::Middle => "middle",
+            Part::Right(_) => "right",
+        }
+    }
+}
+
 /// Where across the right part the user's eyes go while the dwell does not progress, as
 /// fractions of the radius from the middle: one spot per [`SPOT_S`].
 const RIGHT_SPOTS: [f64; 5] = [0.7, 0.5, 0.6, 0.85, 0.45];
@@ -350,7 +361,7 @@ fn part_view(scene: &Scene, index: usize, parts: &[Part]) -> Option<View> {
 /// The spot of grid box `target` the user looks at to place something there, with the head
 /// turned to put it at the place column: the one nearest its centre that is in view and
 /// clear of the objects; and whether there is such a spot.
-fn box_spot(world: &World, target: usize) -> (Point3<Base>, bool) {
+fn box_spot<A: Arm>(world: &World<A>, target: usize) -> (Point3<Base>, bool) {
     let centre = scene::box_centre(target);
     let mut candidates: Vec<Point3<Base>> = BOX_SPOTS_M
         .iter()
@@ -372,7 +383,7 @@ fn box_spot(world: &World, target: usize) -> (Point3<Base>, bool) {
 }
 
 /// What the user is doing with the world: a task's goals.
-impl World {
+impl<A: Arm> World<A> {
     /// Looks at `aim` (head turned to put it at `u_px`) for `duration_s`.
     fn look(
         &mut self,
@@ -425,10 +436,10 @@ impl World {
             out(Line {
                 time_s: self.now_s(),
                 text: format!(
-                    "user: glances at the {:?} part of the {}",
-                    part, self.scene.things[index].label
-                )
-                .to_lowercase(),
+                    "user: glances at the {} part of the {}",
+                    part.name(),
+                    self.scene.things[index].label
+                ),
             });
             let d = self.reaction_s();
             self.lean_for(&view, out);
@@ -456,29 +467,29 @@ impl World {
         });
         let start = self.now_s();
         self.aim_head(&aim, u_px);
-        let eyes = |w: &World| {
+        let eyes = |w: &Self| {
             let k = ((w.now_s() - start) / SPOT_S) as usize;
             spots.get(k % spots.len().max(1)).copied().unwrap_or(aim)
         };
         let mut refused = None;
-        let mut note = |events: &[crate::engine::Event]| {
+        let mut note = |w: &World<A>, events: &[crate::engine::Event]| {
             events.iter().any(|e| match &e.kind {
                 EventKind::TransitionChosen { .. } => true,
                 EventKind::IntentIgnored { reason } if !matches!(reason, IgnoreReason::Busy) => {
-                    refused = Some(format!("{reason:?}"));
+                    refused = Some(reason.display(w.machine()).to_string());
                     false
                 }
                 _ => false,
             })
         };
-        let mut chosen = self.run_until(DWELL_LIMIT_S, eyes, |_, events| note(events), out)?;
+        let mut chosen = self.run_until(DWELL_LIMIT_S, eyes, |w, events| note(w, events), out)?;
         if !chosen {
             // Giving up: the user looks away at the bare table, where a late intent may
             // still be taken.
             let away = rest_point();
             self.aim_head(&away, rig::camera().intrinsics().ppx);
             let d = self.reaction_s();
-            chosen = self.run_until(d, |_| away, |_, events| note(events), out)?;
+            chosen = self.run_until(d, |_| away, |w, events| note(w, events), out)?;
         }
         Ok(match (chosen, refused) {
             (true, _) => None,
@@ -508,7 +519,7 @@ impl World {
     /// Watches the cup (its middle part, which never commands) until the plan is done.
     fn watch(&mut self, out: &mut dyn FnMut(Line)) -> Result<(), WorldError> {
         let centre_px = rig::camera().intrinsics().ppx;
-        let cup = |w: &World| part_point(&w.scene.things[0].solid, Part::Middle);
+        let cup = |w: &Self| part_point(&w.scene.things[0].solid, Part::Middle);
         let aim = cup(self);
         self.aim_head(&aim, centre_px);
         self.run_until(PLAN_LIMIT_S, cup, |w, _| !w.engine().is_busy(), out)?;

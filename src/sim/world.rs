@@ -1,6 +1,8 @@
 //! The simulated world in one loop: the scene, the user's head and eyes, the devices, the
-//! hand, and the real session (perception + engine + simulated UR10 and glove), stepped at
-//! the eye tracker's 60 Hz on a simulated clock.
+//! hand, and the real session (perception + engine + an arm and the simulated glove),
+//! stepped at the eye tracker's 60 Hz on a simulated clock. The arm is the simulated UR10,
+//! or any other [`Arm`] (the UR driver on a controller, for a hardware-in-the-loop run paced
+//! at real time): the hand follows the tool pose the arm reports.
 
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
@@ -16,15 +18,10 @@ use super::noise::{Noise, chance, gaussian};
 use super::rig::{self, RigErrors, SimHead};
 use super::scene::{Scene, SceneError, Solid};
 use crate::catalog::Catalog;
-use crate::drivers::sim::{
-    ArmCommand, HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig,
-};
-use crate::engine::capsule::Capsule;
+use crate::drivers::sim::{HandContents, SimArm, SimArmConfig, SimGlove, SimGloveConfig};
 use crate::engine::{
-    Aabb, Arm, BodyModel, Engine, EngineConfig, Event, EventKind, FaceZone, Glove, GloveCommand,
-    HeadShape, KeepOut, Margins, PlaneRestricts, SafetyLimits, SafetyPlane, UserArm,
+    Arm, Engine, EngineConfig, Event, EventKind, Glove, GloveCommand, Primitive, ToolRotation,
 };
-use crate::machine::verify::rotation::RotationLimits;
 use crate::machine::{Machine, Verified};
 use crate::perception::camera::Method;
 use crate::perception::eyetracker::GazeSample;
@@ -33,13 +30,12 @@ use crate::perception::gaze3d::GazeRig;
 use crate::perception::grasp_classifier::GraspCalibration;
 use crate::perception::head_pose::PoseLimits;
 use crate::perception::observer::ObserverConfig;
-use crate::session::setup::{ArmSetup, DepthSetup, GloveKind};
+use crate::session::setup::{ArmSetup, DepthSetup, GloveKind, HeadPoseSetup};
 use crate::session::{DepthRoi, NoRecorder, Recorder, Session, Setup, SetupError};
 
 /// The simulation's time step: one gaze sample, seconds.
 pub const STEP_S: f64 = 1.0 / eye::RATE_HZ;
-/// Where the user's palm is relative to the TCP, base frame (the per-user calibration).
-pub const PALM_OFFSET_M: [f64; 3] = [0.0, 0.0, -0.12];
+pub use crate::engine::config::PALM_OFFSET_M;
 
 /// What a simulated session is made of.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,75 +89,16 @@ pub enum WorldError {
     /// The participant's TCP offset calibration gave no offset.
     #[error("TCP offset calibration: {0}")]
     Calibration(#[from] crate::perception::calibration::TcpOffsetError),
-}
-
-/// The engine's configuration for the simulated set-up.
-pub fn engine_config() -> EngineConfig {
-    EngineConfig {
-        safety: SafetyLimits {
-            workspace: Aabb::new(Point3::new(0.2, -0.6, 0.05), Point3::new(1.0, 0.6, 0.8)),
-            keep_outs: vec![KeepOut {
-                name: "user's body".to_string(),
-                zone: Aabb::new(Point3::new(0.3, 0.45, -0.5), Point3::new(0.9, 1.2, 1.5)),
-            }],
-            // The elbow and the wrist cuff stay above the table; the plane is 5 cm below its
-            // top so that the wrist (12 cm above the palm) can tilt a cup over a bowl's rim.
-            planes: vec![SafetyPlane {
-                name: "table".to_string(),
-                point: Point3::new(0.0, 0.0, -0.05),
-                normal: Vector3::z_axis(),
-                restricts: PlaneRestricts::ToolAndElbow,
-            }],
-            max_speed_m_s: 0.5,
-            max_acceleration_m_s2: 2.0,
-            max_angular_speed_rad_s: 1.5,
-            max_angular_acceleration_rad_s2: 4.0,
-            margins: Margins::DEFAULT,
-            rotation: RotationLimits::DEFAULT,
-            holding: None,
-            body: Some(body()),
-        },
-        grasp_offset_m: Vector3::from(PALM_OFFSET_M),
-        linear_acceleration_m_s2: 1.0,
-        angular_acceleration_rad_s2: 2.0,
-        step_timeout_margin_s: 2.0,
-        position_tolerance_m: 1e-3,
-        angle_tolerance_rad: 1e-3,
-    }
-}
-
-/// The seated user's body: the head on the tracked rigid body (the glasses' camera frame:
-/// x right, y down, z forward), the torso behind the eyes at [`rig::EYE_M`], the right arm
-/// strapped at the wrist.
-pub fn body() -> BodyModel {
-    let [x, y, _] = rig::EYE_M;
-    BodyModel {
-        head: HeadShape {
-            centre_m: Vector3::new(0.0, -0.005, -0.075),
-            radius_m: 0.12,
-            face_m: Vector3::new(0.0, 0.045, 0.0),
-        },
-        neck_radius_m: 0.06,
-        torso: Capsule::new(
-            Vector3::new(x, y + 0.12, -0.30),
-            Vector3::new(x, y + 0.12, 0.22),
-            0.16,
-        ),
-        face_zone: FaceZone {
-            radius_m: 0.25,
-            max_speed_m_s: 0.1,
-        },
-        arm: UserArm {
-            shoulder: Point3::new(x - 0.18, y + 0.08, 0.20),
-            upper_arm_m: 0.30,
-            forearm_m: 0.27,
-            elbow_flexion_rad: [0.0, 2.5],
-            lean_m: 0.5,
-            forearm_axis: Vector3::x_axis(),
-            forearm_rotation_rad: [-1.0, 2.45],
-        },
-        head_pose_max_age_s: 0.1,
-    }
+    /// The session refused a head pose of the simulated motion capture (a bug of the
+    /// simulator).
+    #[error("head pose refused: {0}")]
+    HeadPose(#[from] crate::perception::head_pose::PoseError),
+    /// The session refused a frame of the simulated detector (a bug of the simulator).
+    #[error("detector frame refused: {0}")]
+    Detections(#[from] crate::perception::tracking::TrackingError),
+    /// The simulated detector gave a label no class of the catalogue declares.
+    #[error("detector label `{0}` is in no class of the catalogue")]
+    UnknownLabel(String),
 }
 
 /// What came of one glove close.
@@ -198,10 +135,14 @@ pub struct HandLog {
     pub slipped: bool,
 }
 
-/// The simulated world.
-pub struct World {
-    /// The real session on simulated devices.
-    pub session: Session<SimArm, SimGlove, Box<dyn Recorder>>,
+/// Called at the start of every step with the step's time on the simulated clock, seconds
+/// (a hardware-in-the-loop run waits there for the wall clock).
+pub type Pacer = Box<dyn FnMut(f64)>;
+
+/// The simulated world, with the simulated UR10 or another arm.
+pub struct World<A: Arm = SimArm> {
+    /// The real session on the arm and the simulated glove.
+    pub session: Session<A, SimGlove, Box<dyn Recorder>>,
     /// The table and the objects.
     pub scene: Scene,
     /// What the hand did.
@@ -233,8 +174,10 @@ pub struct World {
     rng: Pcg64,
     step: u64,
     glove_seen: usize,
-    arm_seen: usize,
+    /// Events already looked at for arm steps the hand acts on.
+    events_seen: usize,
     narrator: Narrator,
+    pacer: Option<Pacer>,
 }
 
 /// The whole depth images a world renders: the decimated camera, every `period` steps.
@@ -265,12 +208,40 @@ impl World {
         World::with_recorder(verified, classes, config, Box::new(NoRecorder))
     }
 
-    /// [`World::new`] whose session records to `recorder`.
+    /// [`World::new`] whose session records to `recorder`; its set-up is
+    /// [`setup_for`]`(config)`.
     pub fn with_recorder(
         verified: Verified,
         classes: &[&str],
         config: &SimConfig,
         recorder: Box<dyn Recorder>,
+    ) -> Result<Self, WorldError> {
+        let arm = SimArm::new(SimArmConfig::default());
+        World::with_setup(verified, &setup_for(config), classes, config, recorder, arm)
+    }
+
+    /// True when the last events include a chosen transition.
+    pub fn chosen(events: &[Event]) -> bool {
+        events
+            .iter()
+            .any(|e| matches!(e.kind, EventKind::TransitionChosen { .. }))
+    }
+}
+
+impl<A: Arm> World<A> {
+    /// A world on `arm`, whose session is built from `setup` (such as the shipped
+    /// `config/setup.yaml`, or [`setup_for`] with the arm's own [`ArmSetup`]); `setup.arm`
+    /// should describe `arm`, and the simulated camera, head and glove stay those of the
+    /// simulated rig, so the rest of the set-up should describe that rig. The user's TCP
+    /// offset is the set-up's rig ([`setup_for`] puts `config.tcp_offset_m` there); the rest
+    /// as [`World::with_recorder`].
+    pub fn with_setup(
+        verified: Verified,
+        setup: &Setup,
+        classes: &[&str],
+        config: &SimConfig,
+        recorder: Box<dyn Recorder>,
+        arm: A,
     ) -> Result<Self, WorldError> {
         let mut layout = stream(config.seed, config.subject, 1);
         let (scene, _) = Scene::random(verified.catalog(), classes, &mut layout)?;
@@ -285,7 +256,7 @@ impl World {
             ..SimGloveConfig::default()
         });
         let hand = glove.contents();
-        let session = session(verified, config, glove, recorder)?;
+        let session = setup.session(verified, arm, glove, recorder)?;
         let noise = config.noise;
         let mut head_rng = stream(config.seed, config.subject, 2);
         let budget = &noise.gaze;
@@ -330,9 +301,15 @@ impl World {
             rng: stream(config.seed, config.subject, 7),
             step: 0,
             glove_seen: 0,
-            arm_seen: 0,
+            events_seen: 0,
             narrator: Narrator::default(),
+            pacer: None,
         })
+    }
+
+    /// Calls `pacer` at the start of every step with the step's simulated time.
+    pub fn set_pacer(&mut self, pacer: Pacer) {
+        self.pacer = Some(pacer);
     }
 
     /// From the next step on, the depth camera also renders whole images in `mode` and
@@ -355,7 +332,7 @@ impl World {
     }
 
     /// The engine.
-    pub fn engine(&self) -> &Engine<SimArm, SimGlove> {
+    pub fn engine(&self) -> &Engine<A, SimGlove> {
         self.session.engine()
     }
 
@@ -425,13 +402,16 @@ impl World {
         out: &mut dyn FnMut(Line),
     ) -> Result<(), WorldError> {
         let first_event = self.events.len();
-        let (t, camera) = self.advance();
+        let (t, camera) = self.advance()?;
         if self
             .step
             .is_multiple_of((eye::RATE_HZ / super::detector::RATE_HZ) as u64)
         {
             let frame = self.detector.frame(t, &self.scene, &camera);
-            let _ = self.session.on_detections(&frame);
+            let classified = self.session.on_detections(&frame)?;
+            if let Some(label) = classified.unknown_labels().first() {
+                return Err(WorldError::UnknownLabel(label.to_string()));
+            }
             self.last_detections = Some(frame);
         }
         if let Some(images) = self.images.as_mut()
@@ -442,16 +422,14 @@ impl World {
                 .on_depth_image(t, &image, images.camera.model());
         }
         let (sample, roi) = self.sense(t, &camera, gaze);
-        self.last_observation = Some(self.session.on_gaze(&sample, &roi, &mut self.events)?);
+        let gazed = self.session.on_gaze(&sample, &roi, &mut self.events)?;
+        self.last_observation = Some(gazed.observation);
         self.last_input = Some((sample, roi));
         self.update_hand(t, out);
         self.session.tick(t, &mut self.events)?;
         let engine = self.session.engine();
         for event in &self.events[first_event..] {
-            if let Some(line) = self
-                .narrator
-                .line(event, engine.machine(), engine.catalog())
-            {
+            if let Some(line) = self.narrator.line(event, engine.machine()) {
                 out(line);
             }
         }
@@ -465,27 +443,29 @@ impl World {
         &mut self,
         gaze: &Point3<Base>,
         with_depth: bool,
-    ) -> Option<(GazeSample, DepthRoi)> {
-        let (t, camera) = self.advance();
-        if with_depth {
+    ) -> Result<Option<(GazeSample, DepthRoi)>, WorldError> {
+        let (t, camera) = self.advance()?;
+        Ok(if with_depth {
             Some(self.sense(t, &camera, gaze))
         } else {
             self.eye.sample(t, gaze, &camera);
             None
-        }
+        })
     }
 
-    /// Moves the clock one step and gives the session the head poses of the step; the time
-    /// and the true camera pose now.
-    fn advance(&mut self) -> (f64, Isometry<Camera, Base>) {
+    /// Moves the clock one step (waiting for the pacer, if any) and gives the session the
+    /// head poses of the step; the time and the true camera pose now.
+    fn advance(&mut self) -> Result<(f64, Isometry<Camera, Base>), WorldError> {
         self.step += 1;
         let t = self.now_s();
+        if let Some(pacer) = &mut self.pacer {
+            pacer(t);
+        }
         for dt in [STEP_S / 2.0, 0.0] {
             let pose = self.mocap.sample(t - dt, &self.head);
-            // A refused pose is simply not used; the head track says why on lookup.
-            let _ = self.session.on_head_pose(pose);
+            self.session.on_head_pose(pose)?;
         }
-        (t, self.head.camera_to_base(t))
+        Ok((t, self.head.camera_to_base(t)))
     }
 
     /// The gaze sample at `t` of the user fixating `gaze`, and the depth around its pixel
@@ -510,8 +490,8 @@ impl World {
     pub fn run_until(
         &mut self,
         max_s: f64,
-        mut gaze: impl FnMut(&World) -> Point3<Base>,
-        mut until: impl FnMut(&World, &[Event]) -> bool,
+        mut gaze: impl FnMut(&Self) -> Point3<Base>,
+        mut until: impl FnMut(&Self, &[Event]) -> bool,
         out: &mut dyn FnMut(Line),
     ) -> Result<bool, WorldError> {
         let end = self.now_s() + max_s;
@@ -526,8 +506,8 @@ impl World {
         Ok(false)
     }
 
-    /// The glove's and arm's new commands acted out on the objects; held objects follow the
-    /// palm.
+    /// The glove's new commands and the arm's new steps acted out on the objects; held
+    /// objects follow the palm.
     fn update_hand(&mut self, t: f64, out: &mut dyn FnMut(Line)) {
         let palm = self.palm();
         let glove: Vec<GloveCommand> = self.engine().glove().commands()[self.glove_seen..].to_vec();
@@ -536,14 +516,21 @@ impl World {
             match command {
                 GloveCommand::Close { .. } => self.close_hand(t, &palm, out),
                 GloveCommand::Open { .. } => self.open_hand(t, &palm, out),
+                GloveCommand::Hold { .. } => {}
             }
         }
-        let arm: Vec<ArmCommand> = self.engine().arm().inner().commands()[self.arm_seen..].to_vec();
-        self.arm_seen += arm.len();
-        for command in arm {
-            let ArmCommand::RotateTool { rotation, .. } = command else {
-                continue;
-            };
+        let rotations: Vec<ToolRotation> = self.events[self.events_seen..]
+            .iter()
+            .filter_map(|e| match &e.kind {
+                EventKind::StepStarted {
+                    primitive: Primitive::RotateTool { rotation, .. },
+                    ..
+                } => Some(*rotation),
+                _ => None,
+            })
+            .collect();
+        self.events_seen = self.events.len();
+        for rotation in rotations {
             if rotation.angle_rad <= 0.0 {
                 continue;
             }
@@ -678,26 +665,18 @@ impl World {
         let sd = self.noise.timing_sd_s;
         (0.4 + gaussian(&mut self.rng, sd)).max(0.15)
     }
-
-    /// True when the last events include a chosen transition.
-    pub fn chosen(events: &[Event]) -> bool {
-        events
-            .iter()
-            .any(|e| matches!(e.kind, EventKind::TransitionChosen { .. }))
-    }
 }
 
-/// The session of the simulated set-up for `config` (the simulated UR10, the rig, the
-/// observer and the classifier of [`World`]) on a glove and a recorder; a replay builds the
-/// same one from the recording's set-up.
+/// The session of the simulated set-up of a user not calibrated (the simulated UR10, the
+/// rig, the observer and the classifier of [`World`]) on a glove and a recorder; a replay
+/// builds the same one.
 pub fn session<G: Glove, R: Recorder>(
     verified: Verified,
-    config: &SimConfig,
     glove: G,
     recorder: R,
 ) -> Result<Session<SimArm, G, R>, WorldError> {
     let arm = SimArm::new(SimArmConfig::default());
-    Ok(setup_for(config).session(verified, arm, glove, recorder)?)
+    Ok(setup().session(verified, arm, glove, recorder)?)
 }
 
 /// The simulated set-up of a user not calibrated ([`setup_for`] without a TCP offset).
@@ -723,10 +702,13 @@ fn setup_with(tcp_offset_m: Option<[f64; 3]>) -> Setup {
             min_m: 0.1,
             max_m: 5.0,
         },
-        head_pose: (&PoseLimits::default()).into(),
+        head_pose: HeadPoseSetup {
+            stop_plans_after_s: Some(PoseLimits::default().max_age_s),
+            ..(&PoseLimits::default()).into()
+        },
         observer: ObserverConfig::default(),
         grasp_calibration: grasp_calibration(),
-        engine: (&engine_config()).into(),
+        engine: (&EngineConfig::default()).into(),
         arm: ArmSetup::twin(SimArmConfig::default()),
         glove: GloveKind::Sim,
     }

@@ -3,6 +3,9 @@
 
 pub mod assist;
 pub mod doc;
+pub mod faults;
+pub mod fuzz;
+pub mod hostile;
 pub mod peers;
 pub mod recording;
 pub mod refusal;
