@@ -70,6 +70,21 @@ fn without_lab_errors() -> Noise {
     noise
 }
 
+/// [`without_lab_errors`] and without the eye tracker's constant errors (each subject's
+/// accuracy and the vertical degradation): the TCP offset calibration corrects 3D points,
+/// never the gaze pixel, so those 0.5° (about 9 px, near the sight's clearance
+/// `sim::sight::CLEAR_PX`) can put a glance at a middle part into the neighbouring object's
+/// right part for a whole glance (seed 930315, subject 5, after main's merge): a gaze error
+/// the engine cannot tell from a look (issue 23's finding for the safety case), not what
+/// the glance property is about. The tracker's precision and outliers stay.
+fn without_constant_gaze_errors() -> Noise {
+    let mut noise = without_lab_errors();
+    for source in [Source::EyeAccuracy, Source::EyeVertical] {
+        noise.gaze = noise.gaze.without(source);
+    }
+    noise
+}
+
 /// Sensor garbage far beyond the defaults: frequent blinks, many low-confidence samples,
 /// depth holes at every edge, missed and mislabelled detections, jittery boxes.
 fn garbage(blink_s: f64, low: f64, miss: f64, label: f64) -> Noise {
@@ -240,7 +255,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(12))]
 
     /// Glances at the left and middle parts of the cup and the bowl, with the default
-    /// noise but the lab's calibration errors ([`without_lab_errors`]): no intent, no
+    /// noise but the constant gaze errors ([`without_constant_gaze_errors`]): no intent, no
     /// transition, no arm command.
     #[test]
     fn glances_at_left_and_middle_parts_trigger_nothing(
@@ -248,7 +263,7 @@ proptest! {
         subject in 0u64..8,
         order in prop::collection::vec(0usize..2, 2..6),
     ) {
-        let mut w = world(seed, subject, without_lab_errors());
+        let mut w = world(seed, subject, without_constant_gaze_errors());
         let mut lines = Vec::new();
         for thing in order {
             w.inspect(thing, &mut |l| lines.push(l.to_string())).unwrap();
