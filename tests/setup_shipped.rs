@@ -44,11 +44,7 @@ fn the_shipped_setup_is_the_simulated_rig() {
 #[test]
 fn a_session_from_the_shipped_setup_runs_pick_and_place() {
     let setup = Setup::read(&shipped()).unwrap_or_else(|e| panic!("{e}"));
-    let config = SimConfig {
-        seed: 1,
-        subject: 0,
-        noise: Noise::default(),
-    };
+    let config = SimConfig::new(1, 0, Noise::default());
     let verified = load_assist(root()).unwrap_or_else(|e| panic!("{e}"));
     let mut world = World::with_setup(
         verified,

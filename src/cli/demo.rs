@@ -17,8 +17,8 @@ use gazegrammar::engine::Arm;
 use gazegrammar::session::setup::{ArmKind, ArmSetup, Transform};
 use gazegrammar::session::{Recorder, Setup};
 use gazegrammar::sim::depth::ImageMode;
-use gazegrammar::sim::world::setup;
-use gazegrammar::sim::{Line, Noise, SimConfig, Task, World};
+use gazegrammar::sim::world::setup_for;
+use gazegrammar::sim::{Line, Noise, SimConfig, Task, World, calibrate};
 
 use super::shipped::Sources;
 
@@ -112,10 +112,13 @@ pub fn run(args: &DemoArgs) -> ExitCode {
     } else {
         Noise::default()
     };
-    let config = SimConfig {
-        seed: args.seed,
-        subject: 0,
-        noise,
+    // The user's TCP offset calibration comes first, as for the paper's participants.
+    let config = match calibrate::calibrated(&verified, &SimConfig::new(args.seed, 0, noise)) {
+        Ok(c) => c,
+        Err(e) => {
+            eoutln!("error: {e}");
+            return ExitCode::from(1);
+        }
     };
     let images = args.depth_images.then_some(ImageMode {
         decimation: args.depth_image_decimation,
@@ -157,9 +160,10 @@ pub fn run(args: &DemoArgs) -> ExitCode {
         },
         None => ArmSetup::twin(SimArmConfig::default()),
     };
+    // The set-up carries the user's calibrated TCP offset (in its rig).
     let session_setup = Setup {
         arm: arm_setup,
-        ..setup()
+        ..setup_for(&config)
     };
     let recorder = match super::record::create(
         &args.record,
@@ -196,8 +200,8 @@ pub fn run(args: &DemoArgs) -> ExitCode {
             .map(|w| Worlds::Sim(Box::new(w))),
     };
     let code = match world {
-        Ok(Worlds::Ur(w)) => run_tasks(args, *w, images.as_ref(), false),
-        Ok(Worlds::Sim(w)) => run_tasks(args, *w, images.as_ref(), args.realtime),
+        Ok(Worlds::Ur(w)) => run_tasks(args, &config, *w, images.as_ref(), false),
+        Ok(Worlds::Sim(w)) => run_tasks(args, &config, *w, images.as_ref(), args.realtime),
         Err(e) => {
             eoutln!("error: {e}");
             return ExitCode::from(2);
@@ -242,9 +246,10 @@ fn ur_arm(args: &DemoArgs, host: IpAddr) -> Result<UrArm, String> {
     }
 }
 
-/// Runs the chosen tasks on `world`, narrating; the exit code.
+/// Runs the chosen tasks on `world` (made with `config`), narrating; the exit code.
 fn run_tasks<A: Arm>(
     args: &DemoArgs,
+    config: &SimConfig,
     mut world: World<A>,
     images: Option<&ImageMode>,
     realtime: bool,
@@ -272,6 +277,17 @@ fn run_tasks<A: Arm>(
         // A closed stdout (a pipe into `head`) just ends the narration.
         let _ = writeln!(stdout, "{line}");
     };
+    if let Some([x, y, z]) = config.tcp_offset_m {
+        print(Line {
+            time_s: 0.0,
+            text: format!(
+                "calibration: the user looked at a cup held at the hand; TCP offset ({:.1}, {:.1}, {:.1}) cm",
+                x * 100.0,
+                y * 100.0,
+                z * 100.0
+            ),
+        });
+    }
     let mut all_ok = true;
     for &task in tasks {
         print(Line {
