@@ -2,6 +2,8 @@
 //! "The grammar language": every keyword is in both, in the same order, and is a keyword of
 //! the parser (pest; the hand-written lexer and parser it replaced are gone).
 
+mod common;
+
 use gazegrammar::grammar::is_keyword;
 
 const README: &str = include_str!("../README.md");
@@ -75,6 +77,17 @@ fn pest_is_the_only_parser_of_the_language() {
         assert!(
             manifest.contains(dependency),
             "Cargo.toml lacks {dependency:?}"
+        );
+    }
+}
+
+/// The property tests' token soups and mutations draw from every keyword of the language.
+#[test]
+fn the_property_tests_tokens_hold_every_keyword() {
+    for word in readme_keywords() {
+        assert!(
+            common::tokens::TOKENS.contains(&word),
+            "tests/common/tokens.rs lacks the keyword `{word}`"
         );
     }
 }
